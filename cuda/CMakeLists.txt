@@ -1,0 +1,1 @@
+# CUDA kernels (reduction kernels for now).

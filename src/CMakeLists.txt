@@ -1,0 +1,15 @@
+# The CPU library: everything that does not need nvcc. Headers under include/gto are part of it.
+add_library(gputrajopt version.cpp)
+add_library(gputrajopt::gputrajopt ALIAS gputrajopt)
+target_include_directories(gputrajopt PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_features(gputrajopt PUBLIC cxx_std_17)
+target_compile_definitions(gputrajopt PRIVATE GTO_VERSION_STRING="${PROJECT_VERSION}"
+                                              GTO_WITH_CUDA=$<BOOL:${GTO_HAVE_CUDA}>)
+target_link_libraries(gputrajopt PRIVATE $<BUILD_INTERFACE:gto_warnings>)
+set_target_properties(gputrajopt PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
+install(TARGETS gputrajopt EXPORT gputrajoptTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
