@@ -16,4 +16,7 @@ add_subdirectory(linalg)
 
 gtest_discover_tests(gto_tests DISCOVERY_MODE PRE_TEST)
 
-add_subdirectory(install)
+# The consumer links our library without sanitizer flags, so it only runs in plain builds.
+if(NOT GTO_SANITIZE)
+  add_subdirectory(install)
+endif()
