@@ -70,6 +70,7 @@ if(GTO_SANITIZE)
 endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+include(cmake/ompl_target.cmake)
 
 # ---- The library ------------------------------------------------------------------------------
 add_subdirectory(src)

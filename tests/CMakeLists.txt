@@ -13,6 +13,7 @@ if(GTO_HAVE_CUDA)
 endif()
 
 add_subdirectory(linalg)
+add_subdirectory(models)
 
 gtest_discover_tests(gto_tests DISCOVERY_MODE PRE_TEST)
 
