@@ -14,6 +14,10 @@ endif()
 
 add_subdirectory(linalg)
 add_subdirectory(models)
+add_subdirectory(compile_fail)
+if(GTO_HAVE_CUDA)
+  add_subdirectory(resources)  # after every addition to gto_tests' sources
+endif()
 
 gtest_discover_tests(gto_tests DISCOVERY_MODE PRE_TEST)
 

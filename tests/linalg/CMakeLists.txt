@@ -4,5 +4,8 @@ target_sources(gto_tests PRIVATE
 )
 if(GTO_HAVE_CUDA)
   target_sources(gto_tests PRIVATE
+    linalg_device_test.cu
   )
+  # nvcc's host pass rejects config.h's '#pragma GCC unroll' (#1675) until config.h is fixed.
+  set_source_files_properties(linalg_device_test.cu TARGET_DIRECTORY gto_tests PROPERTIES COMPILE_OPTIONS -diag-suppress=1675)
 endif()
