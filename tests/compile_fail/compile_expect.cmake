@@ -2,6 +2,7 @@
 # compiler (syntax and template instantiation only, no object) and compares the outcome with
 # the snippet's own first-line expectation:
 #   // expect-error: <regex>   must fail, with a static_assert whose message matches <regex>
+#                              (on the line of the 'static assertion failed' diagnostic)
 #                              (an unrelated error, e.g. a typo or a missing header, fails the test)
 #   // expect-compile          must compile cleanly, warnings as errors (the control: a broken
 #                              include path or flag cannot make every snippet "fail correctly")
@@ -9,19 +10,31 @@
 #   -DCXX=<compiler> -DSTD=<e.g. -std=c++17> -DINCLUDE=<include dir> -DSOURCE=<snippet>
 cmake_minimum_required(VERSION 3.25)
 
+# Printed as is (NOTICE), then a short fatal error: FATAL_ERROR would re-wrap the compiler log.
+function(fail)  # the arguments, concatenated exactly (ARGVn keeps their semicolons)
+  set(msg "")
+  math(EXPR last "${ARGC} - 1")
+  foreach(i RANGE ${last})
+    string(APPEND msg "${ARGV${i}}")
+  endforeach()
+  message(NOTICE "compile_expect: FAIL: ${msg}")
+  message(FATAL_ERROR "compile_expect: failed (see above)")
+endfunction()
+
 foreach(v CXX STD INCLUDE SOURCE)
   if(NOT DEFINED ${v} OR "${${v}}" STREQUAL "")
-    message(FATAL_ERROR "compile_expect: missing -D${v}=...")
+    fail("missing -D${v}=...")
   endif()
 endforeach()
 file(STRINGS "${SOURCE}" first LIMIT_COUNT 1)
 if(first MATCHES "^// expect-error: (.+)$")
   set(expect error)
   string(STRIP "${CMAKE_MATCH_1}" regex)
+  string(REPLACE ".*" "[^\n]*" regex "${regex}")  # the message is one line: '.' must not cross lines
 elseif(first MATCHES "^// expect-compile")
   set(expect compile)
 else()
-  message(FATAL_ERROR "compile_expect: ${SOURCE}: first line must be '// expect-error: <regex>' or '// expect-compile'")
+  fail("${SOURCE}: first line must be '// expect-error: <regex>' or '// expect-compile'")
 endif()
 
 execute_process(
@@ -31,7 +44,7 @@ set(log "${out}${err}")
 
 if(expect STREQUAL "compile")
   if(NOT rc EQUAL 0)
-    message(FATAL_ERROR "compile_expect: FAIL: control snippet ${SOURCE} does not compile "
+    fail("control snippet ${SOURCE} does not compile "
                         "(so the negative checks prove nothing):\n${log}")
   endif()
   message("compile_expect: PASS: ${SOURCE} compiles")
@@ -39,12 +52,12 @@ if(expect STREQUAL "compile")
 endif()
 
 if(rc EQUAL 0)
-  message(FATAL_ERROR "compile_expect: FAIL: ${SOURCE} compiled, but must not (expected a static_assert matching '${regex}')")
+  fail("${SOURCE} compiled, but must not (expected a static_assert matching '${regex}')")
 endif()
 # GCC: "error: static assertion failed: MSG"; Clang: "static assertion failed due to requirement '...': MSG".
-if(NOT log MATCHES "static assertion failed[^\n]*${regex}")
-  message(FATAL_ERROR "compile_expect: FAIL: ${SOURCE} failed to compile, but not with a static_assert "
-                      "matching '${regex}'; the errors were:\n${log}")
+if(NOT log MATCHES "static assertion failed[^\n]*(${regex})")
+  fail("${SOURCE} failed to compile, but not with a static_assert "
+                      "matching '${regex}'. The errors were:\n${log}")
 endif()
-string(REGEX MATCH "static assertion failed[^\n]*${regex}[^\n]*" hit "${log}")
+string(REGEX MATCH "static assertion failed[^\n]*(${regex})[^\n]*" hit "${log}")
 message("compile_expect: PASS: ${SOURCE} rejected: ${hit}")

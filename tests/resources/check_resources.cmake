@@ -18,8 +18,12 @@
 # format must not make it pass), or when no function matches KERNELS.
 cmake_minimum_required(VERSION 3.25)
 
-function(fail)
-  string(JOIN "" msg ${ARGV})
+function(fail)  # the arguments, concatenated exactly (ARGVn keeps their semicolons)
+  set(msg "")
+  math(EXPR last "${ARGC} - 1")
+  foreach(i RANGE ${last})
+    string(APPEND msg "${ARGV${i}}")
+  endforeach()
   message(NOTICE "check_resources: FAIL: ${msg}")  # NOTICE: printed as is, not re-wrapped
   message(FATAL_ERROR "check_resources: failed (see above)")
 endfunction()
@@ -33,7 +37,7 @@ if(NOT DEFINED WHAT)
   set(WHAT "GTO_RESOURCE_CHECKS in tests/resources/CMakeLists.txt")
 endif()
 if(NOT EXISTS "${SOURCE}")
-  fail("source file ${SOURCE} does not exist (listed in ${WHAT}); its kernels cannot be checked. "
+  fail("source file ${SOURCE} does not exist (listed in ${WHAT}): its kernels cannot be checked. "
        "Create it, or remove it from the list if it was moved or renamed.")
 endif()
 if(NOT EXISTS "${DB}")
