@@ -73,14 +73,39 @@ constexpr double deviceTolerance() {
   return std::is_same_v<T, float> ? 1e-5 : 1e-12;
 }
 
-/// Runs Case::run<T> on instance k: reads in[k * kIn ..], writes out[k * kOut ..].
-/// One kernel per (case, scalar type); one thread per instance.
+/// Case::kMaySpill<T> if the case declares that variable template, else false. A case sets
+/// it (with a comment saying why) only where its size cannot fit the register file, e.g. a
+/// live 12x12 double temporary (288 of the 255 registers a thread may have):
+///   template <typename T> static constexpr bool kMaySpill = sizeof(T) == 8 && N >= 11;
+/// Its kernel then has another name, which the register-residency check (tests/resources)
+/// lists as exempt instead of failing on.
+template <typename Case, typename T, typename = void>
+struct CaseMaySpill : std::false_type {};
 template <typename Case, typename T>
-__global__ void runCaseKernel(const T* __restrict__ in, T* __restrict__ out, int instances) {
+struct CaseMaySpill<Case, T, std::void_t<decltype(Case::template kMaySpill<T>)>>
+    : std::bool_constant<Case::template kMaySpill<T>> {};
+
+/// Instance k of Case: reads in[k * kIn ..], writes out[k * kOut ..].
+template <typename Case, typename T>
+__device__ __forceinline__ void runCaseInstance(const T* __restrict__ in, T* __restrict__ out,
+                                                int instances) {
   const int k = blockIdx.x * blockDim.x + threadIdx.x;
   if (k < instances)
     Case::template run<T>(in + static_cast<std::size_t>(k) * Case::kIn,
                           out + static_cast<std::size_t>(k) * Case::kOut);
+}
+
+/// One kernel per (case, scalar type), one thread per instance; must keep everything in
+/// registers (checked by tests/resources).
+template <typename Case, typename T>
+__global__ void runCaseKernel(const T* __restrict__ in, T* __restrict__ out, int instances) {
+  runCaseInstance<Case, T>(in, out, instances);
+}
+
+/// The same for cases that declare kMaySpill: exempt from the residency check, by name.
+template <typename Case, typename T>
+__global__ void runMaySpillCaseKernel(const T* __restrict__ in, T* __restrict__ out, int instances) {
+  runCaseInstance<Case, T>(in, out, instances);
 }
 
 /// Device buffer of n elements of T, freed on scope exit (a failed free is reported).
@@ -103,6 +128,12 @@ class DeviceBuffer {
 
  private:
   T* ptr_ = nullptr;
+};
+
+/// Carries a type through a generic lambda's argument.
+template <typename T>
+struct TypeTag {
+  using type = T;
 };
 
 /// Number of random instances of each case run per test (one thread each).
@@ -133,7 +164,11 @@ void compareHostAndDevice() {
   GTO_CUDA_ASSERT(cudaMemcpy(dIn.get(), in.data(), inBytes, cudaMemcpyHostToDevice));
   GTO_CUDA_ASSERT(cudaMemset(dOut.get(), 0xFF, outBytes));  // all-ones bits: NaN in float and double
   constexpr int kBlock = 64;
-  runCaseKernel<Case, T><<<(n + kBlock - 1) / kBlock, kBlock>>>(dIn.get(), dOut.get(), n);
+  const int blocks = (n + kBlock - 1) / kBlock;
+  if constexpr (CaseMaySpill<Case, T>::value)
+    runMaySpillCaseKernel<Case, T><<<blocks, kBlock>>>(dIn.get(), dOut.get(), n);
+  else
+    runCaseKernel<Case, T><<<blocks, kBlock>>>(dIn.get(), dOut.get(), n);
   GTO_CUDA_ASSERT(cudaGetLastError());
   GTO_CUDA_ASSERT(cudaDeviceSynchronize());
   std::vector<T> devOut(hostOut.size());
@@ -165,32 +200,44 @@ void compareHostAndDevice() {
                     << (bad > 8 ? "\n  ..." : "");
 }
 
-/// Pairs a case with a scalar type: one typed test per pair.
+/// The test name of (Case, T): kName with every character other than [A-Za-z0-9] turned into
+/// '_' (so names work in --gtest_filter and ctest -R), then "_float" or "_double".
 template <typename Case, typename T>
-struct CaseAndScalar {
-  using CaseType = Case;
-  using Scalar = T;
-};
+std::string deviceTestName() {
+  std::string name = Case::kName;
+  for (char& c : name)
+    if (!((c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9'))) c = '_';
+  while (!name.empty() && name.back() == '_') name.pop_back();
+  return name + (std::is_same_v<T, float> ? "_float" : "_double");
+}
 
-/// ::testing::Types of CaseAndScalar<C, float>, CaseAndScalar<C, double> for every C of a CaseList.
-template <typename List>
-struct DeviceTestTypes;
-template <typename... Cs>
-struct DeviceTestTypes<CaseList<Cs...>> {
-  using type = ::testing::Types<CaseAndScalar<Cs, float>..., CaseAndScalar<Cs, double>...>;
-};
-
-/// gtest name generator: the case's kName with characters other than [A-Za-z0-9] turned into
-/// '_' (so names work in --gtest_filter and ctest -R), then the scalar type.
-struct CaseAndScalarName {
-  template <typename P>
-  static std::string GetName(int /*index*/) {
-    std::string name = P::CaseType::kName;
-    for (char& c : name)
-      if (!((c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9'))) c = '_';
-    while (!name.empty() && name.back() == '_') name.pop_back();
-    return name + (std::is_same_v<typename P::Scalar, float> ? "_float" : "_double");
+/// One registered test: Case run on host and device for T (skips without a GPU).
+template <typename Case, typename T>
+class DeviceCaseTest : public ::testing::Test {
+ public:
+  void TestBody() override {
+    GTO_SKIP_WITHOUT_CUDA();
+    compareHostAndDevice<Case, T>();
   }
 };
+
+/// Registers suite.<name>_float and suite.<name>_double for every case of a CaseList and
+/// returns the names registered. Registration by a fold over the list (::testing::RegisterTest)
+/// rather than gtest's typed tests: those recurse once per type, and nvcc's front end stops
+/// at a few hundred ("excessive recursion"), fewer than our cases x scalar types.
+template <typename... Cs>
+std::vector<std::string> registerDeviceTests(const char* suite, CaseList<Cs...>) {
+  std::vector<std::string> names;
+  auto one = [&](auto caseTag, auto scalarTag) {
+    using C = typename decltype(caseTag)::type;
+    using T = typename decltype(scalarTag)::type;
+    names.push_back(deviceTestName<C, T>());
+    ::testing::RegisterTest(suite, names.back().c_str(), nullptr, C::kName, __FILE__, __LINE__,
+                            []() -> ::testing::Test* { return new DeviceCaseTest<C, T>(); });
+  };
+  (one(TypeTag<Cs>{}, TypeTag<float>{}), ...);
+  (one(TypeTag<Cs>{}, TypeTag<double>{}), ...);
+  return names;
+}
 
 }  // namespace gto::test

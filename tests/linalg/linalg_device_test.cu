@@ -4,6 +4,7 @@
 
 #include <set>
 #include <string>
+#include <vector>
 
 #include "gto/linalg/matrix.h"
 #include "linalg/case.h"
@@ -68,23 +69,16 @@ struct ExampleProduct {
 
 using DeviceCases = gto::test::CaseList<ExampleTransposeCopy, ExampleProduct>;
 
-template <typename P>
-class LinalgCuda : public ::testing::Test {};
-TYPED_TEST_SUITE(LinalgCuda, gto::test::DeviceTestTypes<DeviceCases>::type, gto::test::CaseAndScalarName);
+// Registered at static initialization, before gtest_main lists or runs tests.
+const std::vector<std::string> kRegistered =
+    gto::test::registerDeviceTests("LinalgCuda", DeviceCases{});
 
-TYPED_TEST(LinalgCuda, MatchesHost) {
-  GTO_SKIP_WITHOUT_CUDA();
-  gto::test::compareHostAndDevice<typename TypeParam::CaseType, typename TypeParam::Scalar>();
-}
-
-// Runs without a GPU: names must be distinct, or gtest/ctest would see duplicates.
-template <typename... Ps>
-void expectDistinctNames(::testing::Types<Ps...>) {
-  const std::set<std::string> names{gto::test::CaseAndScalarName::GetName<Ps>(0)...};
-  EXPECT_EQ(names.size(), sizeof...(Ps)) << "two cases' kName differ only in punctuation";
-}
-TEST(LinalgCudaHarness, CaseNamesAreDistinct) {
-  expectDistinctNames(gto::test::DeviceTestTypes<DeviceCases>::type{});
+// Run without a GPU: every case registered once per scalar type, under distinct names (gtest
+// and ctest would otherwise run one and silently drop the other).
+TEST(LinalgCudaHarness, EveryCaseRegisteredUnderADistinctName) {
+  const std::set<std::string> distinct(kRegistered.begin(), kRegistered.end());
+  EXPECT_EQ(kRegistered.size(), 2u * 2u);
+  EXPECT_EQ(distinct.size(), kRegistered.size()) << "two cases' kName differ only in punctuation";
 }
 
 }  // namespace

@@ -2,10 +2,14 @@
 # its device code with the real build's command (from compile_commands.json) and ptxas -v,
 # and fails if a checked function has a stack frame, spills or uses local memory. No GPU needed.
 
-# The files to check: "<name>|<source, relative to the project root>|<regex on kernel names>".
-# The regex selects the functions to check (mangled or demangled name; ".*" = all of them).
+# The files to check: "<name>|<source, relative to the project root>|<check>[|<exempt>]".
+# <check> selects the functions to check by mangled or demangled name (".*": all; no '|' in
+# it: write one entry per pattern instead); of those, the ones matching <exempt> are listed as
+# exempt rather than failed, for exemptions declared in the source itself.
 set(GTO_RESOURCE_CHECKS
-  "linalg_device_test|tests/linalg/linalg_device_test.cu|.*"
+  # Every kernel of the linalg device test; runMaySpillCaseKernel runs the cases that declare
+  # kMaySpill<T> (sizes that cannot fit the register file; see tests/linalg/device_harness.cuh).
+  "linalg_device_test|tests/linalg/linalg_device_test.cu|.*|runMaySpillCaseKernel"
   # The compile-time-indexed reduction kernels: matReduceTree<K, StaticOps> and
   # matReduceOnePass<StaticOps> (names as cuda/matreduce.cu documents them). The runtime-
   # indexed (DynamicOps) and Eigen ones are baselines and may use local memory.
@@ -47,16 +51,17 @@ set(script "${CMAKE_CURRENT_SOURCE_DIR}/check_resources.cmake")
 set(db "${PROJECT_BINARY_DIR}/compile_commands.json")
 
 foreach(entry IN LISTS GTO_RESOURCE_CHECKS)
-  if(NOT entry MATCHES "^([^|]+)\\|([^|]+)\\|(.+)$")
-    message(FATAL_ERROR "GTO_RESOURCE_CHECKS entry '${entry}' is not <name>|<source>|<regex>")
+  if(NOT entry MATCHES "^([^|]+)\\|([^|]+)\\|([^|]+)(\\|(.+))?$")
+    message(FATAL_ERROR "GTO_RESOURCE_CHECKS entry '${entry}' is not <name>|<source>|<check>[|<exempt>]")
   endif()
   set(name "${CMAKE_MATCH_1}")
   set(src "${PROJECT_SOURCE_DIR}/${CMAKE_MATCH_2}")
   set(regex "${CMAKE_MATCH_3}")
+  set(exemptRegex "${CMAKE_MATCH_5}")
   # A missing file still gets its test, which fails and says so.
   gto_export_commands_for("${PROJECT_SOURCE_DIR}" "${src}")
   add_test(NAME resources.${name}
-    COMMAND ${CMAKE_COMMAND} -DSOURCE=${src} -DDB=${db} -DKERNELS=${regex}
+    COMMAND ${CMAKE_COMMAND} -DSOURCE=${src} -DDB=${db} -DKERNELS=${regex} -DEXEMPT=${exemptRegex}
             -DDEMANGLER=${GTO_CUFILT} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/${name}
             -P ${script})
   set_tests_properties(resources.${name} PROPERTIES LABELS resources TIMEOUT 1200)
