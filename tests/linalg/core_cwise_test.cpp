@@ -1,0 +1,7 @@
+// Host tests: every case of gto::test::CoreCwiseCases against Eigen, in float and double.
+#include "linalg/cases_core.h"
+#include "linalg/core_eigen_ref.h"
+
+namespace {
+const bool kRegistered = gto::test::registerCases("LinalgCoreCwise", gto::test::CoreCwiseCases{});
+}  // namespace
