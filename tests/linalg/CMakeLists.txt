@@ -1,6 +1,10 @@
 # Linalg tests: host sources always; device comparisons only with CUDA.
 target_sources(gto_tests PRIVATE
   matrix_base_test.cpp
+  core_cwise_test.cpp
+  core_product_test.cpp
+  core_block_test.cpp
+  core_reduce_test.cpp
 )
 if(GTO_HAVE_CUDA)
   target_sources(gto_tests PRIVATE
