@@ -14,6 +14,7 @@ endif()
 
 add_subdirectory(linalg)
 add_subdirectory(models)
+add_subdirectory(bench)
 add_subdirectory(compile_fail)
 if(GTO_HAVE_CUDA)
   add_subdirectory(resources)  # after every addition to gto_tests' sources
