@@ -5,6 +5,7 @@ target_sources(gto_tests PRIVATE
   core_product_test.cpp
   core_block_test.cpp
   core_reduce_test.cpp
+  core_static_test.cpp
 )
 if(GTO_HAVE_CUDA)
   target_sources(gto_tests PRIVATE

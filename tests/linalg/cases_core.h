@@ -285,9 +285,9 @@ struct ExprProductCase : CaseBase<3 * N * N + N, 2 * N * N + N> {
 };
 
 /// Assignments that read their own target: A = A * A, A = B * A, A = A^T, A *= B,
-/// A += A^T, and overlapping blocks A.block<0,0,N-1,N>() = A.block<1,0,N-1,N>().
+/// A += A^T, and overlapping blocks shifted up and down by one row.
 template <int N>
-struct AliasCase : CaseBase<2 * N * N, 6 * N * N> {
+struct AliasCase : CaseBase<2 * N * N, 7 * N * N> {
   static constexpr const char* kName = CaseName<kAlias, N>::kBuffer.s;
   template <typename T>
   GTO_HD static void run(const T* in, T* out) {
@@ -310,6 +310,9 @@ struct AliasCase : CaseBase<2 * N * N, 6 * N * N> {
     out = put(x, out);
     x = a;
     if constexpr (N > 1) x.template block<0, 0, N - 1, N>() = x.template block<1, 0, N - 1, N>();
+    out = put(x, out);
+    x = a;
+    if constexpr (N > 1) x.template block<1, 0, N - 1, N>() = x.template block<0, 0, N - 1, N>();
     put(x, out);
   }
   template <typename T, typename E>
@@ -323,6 +326,9 @@ struct AliasCase : CaseBase<2 * N * N, 6 * N * N> {
     out = E::put(a + a.transpose(), out);
     auto x = a;
     if constexpr (N > 1) x.template topRows<N - 1>() = a.template bottomRows<N - 1>();
+    out = E::put(x, out);
+    x = a;
+    if constexpr (N > 1) x.template bottomRows<N - 1>() = a.template topRows<N - 1>();
     E::put(x, out);
   }
 };

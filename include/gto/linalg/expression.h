@@ -24,6 +24,15 @@
 
 #include "gto/config.h"
 
+/// Inlining of whole-expression evaluation loops: forced under nvcc, so that in kernels
+/// everything stays in registers; left to the compiler's judgement by host compilers, for
+/// which forcing big unrolled bodies into one function only makes builds slow.
+#if defined(__CUDACC__)
+#define GTO_EVAL_INLINE GTO_HD_INLINE
+#else
+#define GTO_EVAL_INLINE inline
+#endif
+
 namespace gto {
 
 template <typename T, int R, int C>
@@ -95,12 +104,12 @@ GTO_HD_INLINE typename E::Scalar vcoeff(const E& e) {
 }
 
 template <int C, typename Dst, typename Src, int... k>
-GTO_HD_INLINE void assignCoeffs(Dst& dst, const Src& src, std::integer_sequence<int, k...>) {
+GTO_EVAL_INLINE void assignCoeffs(Dst& dst, const Src& src, std::integer_sequence<int, k...>) {
   ((dst.template me<k / C, k % C>() = src.template coeff<k / C, k % C>()), ...);
 }
 /// dst(i, j) = src(i, j) for every entry, written directly (no temporary; src must not read dst).
 template <typename Dst, typename Src>
-GTO_HD_INLINE void assignDirect(Dst& dst, const Src& src) {
+GTO_EVAL_INLINE void assignDirect(Dst& dst, const Src& src) {
   assignCoeffs<Src::kCols>(dst, src, std::make_integer_sequence<int, Src::kSize>{});
 }
 
