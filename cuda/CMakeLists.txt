@@ -11,10 +11,9 @@ target_link_libraries(gputrajopt_cuda
   PUBLIC gputrajopt
   PRIVATE $<BUILD_INTERFACE:gto_warnings> $<BUILD_INTERFACE:Eigen3::Eigen> CUDA::cudart_static)
 # Eigen::Matrix3f in device code (the Eigen reduction variant) needs relaxed constexpr; #20012
-# is Eigen's own (__host__ __device__ on defaulted functions). #1675: nvcc's host pass rejects
-# config.h's '#pragma GCC unroll' until config.h is fixed.
+# is Eigen's own (__host__ __device__ on defaulted functions).
 target_compile_options(gputrajopt_cuda PRIVATE
-  $<$<COMPILE_LANGUAGE:CUDA>:--expt-relaxed-constexpr -diag-suppress=20012,1675>)
+  $<$<COMPILE_LANGUAGE:CUDA>:--expt-relaxed-constexpr -diag-suppress=20012>)
 install(TARGETS gputrajopt_cuda EXPORT gputrajoptTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}

@@ -16,6 +16,10 @@
 #if defined(__CUDA_ARCH__)
 /// Full unroll of a loop with a compile-time trip count, so array indices become constants.
 #define GTO_UNROLL GTO_PRAGMA_(unroll)
+#elif defined(__CUDACC__)
+// nvcc's host pass: it rejects '#pragma GCC unroll' (#1675) and g++ then warns on '#pragma
+// unroll'; host code in .cu files is test scaffolding, so no hint is given there.
+#define GTO_UNROLL
 #elif defined(__clang__)
 #define GTO_UNROLL GTO_PRAGMA_(clang loop unroll(full))
 #elif defined(__GNUC__)

@@ -15,6 +15,7 @@
 
 #include "gto/config.h"
 #include "gto/linalg/matrix.h"
+#include "gto/linalg/sincos.h"
 
 namespace gto {
 
@@ -93,9 +94,11 @@ template <typename T>
 GTO_HD bool dubinsWordSegments(DubinsWord w, T d, T alpha, T beta, T seg[3]) {
   using detail::mod2pi;
   const T tol = T(1024) * detail::epsilon<T>() * (T(4) + d * d);
-  const T sa = std::sin(alpha), sb = std::sin(beta);
-  const T ca = std::cos(alpha), cb = std::cos(beta);
-  const T cab = std::cos(alpha - beta);
+  // gto::sincos keeps device code free of local memory (see sincos.h).
+  T sa, ca, sb, cb, sab, cab;
+  gto::sincos(alpha, &sa, &ca);
+  gto::sincos(beta, &sb, &cb);
+  gto::sincos(alpha - beta, &sab, &cab);
   const T twoPi = T(6.283185307179586476925286766559);
   switch (w) {
     case DubinsWord::kLSL: {
@@ -176,6 +179,8 @@ GTO_HD DubinsPath<T> dubinsShortestPath(const Vector<T, 3>& a, const Vector<T, 3
   const T alpha = detail::mod2pi(a.template ve<2>() - phi);
   const T beta = detail::mod2pi(b.template ve<2>() - phi);
   T bestLen = T(0);
+  // Unrolled so that seg[] and best.seg[] stay in registers in device code.
+  GTO_UNROLL
   for (int k = 0; k < kDubinsWordCount; ++k) {
     const DubinsWord w = static_cast<DubinsWord>(k);
     T seg[3];
@@ -199,17 +204,22 @@ template <typename T>
 GTO_HD Vector<T, 3> dubinsPoseAt(const DubinsPath<T>& p, const Vector<T, 3>& a, T s) {
   T x = a.template ve<0>(), y = a.template ve<1>(), th = a.template ve<2>();
   T rest = (s < T(0) ? T(0) : s) / p.rho;
+  GTO_UNROLL
   for (int k = 0; k < 3; ++k) {
     const T len = rest < p.seg[k] ? rest : p.seg[k];
     rest -= len;
     const int turn = dubinsTurn(p.word, k);
+    T s0, c0;
+    gto::sincos(th, &s0, &c0);
     if (turn == 0) {
-      x += p.rho * len * std::cos(th);
-      y += p.rho * len * std::sin(th);
+      x += p.rho * len * c0;
+      y += p.rho * len * s0;
     } else {
       const T th1 = th + T(turn) * len;
-      x += T(turn) * p.rho * (std::sin(th1) - std::sin(th));
-      y -= T(turn) * p.rho * (std::cos(th1) - std::cos(th));
+      T s1, c1;
+      gto::sincos(th1, &s1, &c1);
+      x += T(turn) * p.rho * (s1 - s0);
+      y -= T(turn) * p.rho * (c1 - c0);
       th = th1;
     }
   }
