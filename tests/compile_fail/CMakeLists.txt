@@ -3,9 +3,14 @@
 # the control snippet uses the same operations correctly and must compile. Host compiler only,
 # syntax-only: each test takes well under a second.
 set(GTO_COMPILE_FAIL_SNIPPETS
-  control_compiles
-  me_out_of_range
-  ve_on_matrix
+  control_compiles        # must compile
+  sum_shape_mismatch      # 2x3 + 3x2
+  product_inner_mismatch  # 2x3 * 2x3
+  me_out_of_range         # me<3, 0>() on a 3x3
+  ve_on_matrix            # ve<0>() on a 3x3
+  cross_of_4_vectors      # cross of 4-vectors
+  # lu_non_square         # LU of a 2x3: added with gto/linalg/lu.h
+  block_out_of_range      # block<2, 2, 2, 2>() of a 3x3
 )
 foreach(snippet IN LISTS GTO_COMPILE_FAIL_SNIPPETS)
   add_test(NAME compile_fail.${snippet}
