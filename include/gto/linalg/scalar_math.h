@@ -7,6 +7,7 @@
 #include <type_traits>
 
 #include "gto/config.h"
+#include "gto/linalg/sincos.h"
 
 namespace gto {
 
@@ -51,9 +52,31 @@ namespace gto {
 
 GTO_SCALAR_MATH_(sqrt, sqrtf, sqrt)
 GTO_SCALAR_MATH_(abs, fabsf, fabs)
+#if defined(__CUDA_ARCH__)
+// CUDA's sin/cos keep a Payne-Hanek scratch array in local memory (a stack frame as soon as a
+// kernel calls two of them); ours stay in registers. Same contract as gto::sincos.
+/** sin(x) for float and double, on the device without local memory. */
+template <typename T>
+GTO_HD_INLINE std::enable_if_t<std::is_floating_point<T>::value, T> sin(T x) {
+  return sinRegs(x);
+}
+/** cos(x) for float and double, on the device without local memory. */
+template <typename T>
+GTO_HD_INLINE std::enable_if_t<std::is_floating_point<T>::value, T> cos(T x) {
+  return cosRegs(x);
+}
+/** tan(x) for float and double, on the device without local memory (as sin/cos). */
+template <typename T>
+GTO_HD_INLINE std::enable_if_t<std::is_floating_point<T>::value, T> tan(T x) {
+  T s, c;
+  sincos(x, &s, &c);
+  return s / c;
+}
+#else
 GTO_SCALAR_MATH_(sin, sinf, sin)
 GTO_SCALAR_MATH_(cos, cosf, cos)
 GTO_SCALAR_MATH_(tan, tanf, tan)
+#endif
 GTO_SCALAR_MATH_(asin, asinf, asin)
 GTO_SCALAR_MATH_(acos, acosf, acos)
 GTO_SCALAR_MATH_(atan, atanf, atan)
