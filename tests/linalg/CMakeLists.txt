@@ -9,8 +9,10 @@ target_sources(gto_tests PRIVATE
 )
 if(GTO_HAVE_CUDA)
   target_sources(gto_tests PRIVATE
-    linalg_device_test.cu
+    linalg_device_test.cu       # kernels (nvcc, device code of every case)
+    linalg_device_compare.cpp   # host reference runs and comparisons (g++)
   )
-  # nvcc's host pass rejects config.h's '#pragma GCC unroll' (#1675) until config.h is fixed.
-  set_source_files_properties(linalg_device_test.cu TARGET_DIRECTORY gto_tests PROPERTIES COMPILE_OPTIONS -diag-suppress=1675)
+  # The host side only produces reference results: -O0 (the last -O wins) halves its compile
+  # time; without -ffast-math the results are the same as at -O3.
+  set_source_files_properties(linalg_device_compare.cpp TARGET_DIRECTORY gto_tests PROPERTIES COMPILE_OPTIONS -O0)
 endif()

@@ -1,77 +1,19 @@
-// Device comparison harness for the linalg test cases (see case.h): each case runs on the
-// host and, one thread per instance, in a CUDA kernel; the results must agree. After Eigen's
-// test/gpu_common.h (run_and_compare_to_gpu): the computation is written once, in the case.
-//
-// Tolerance. Host and device compile the same source but do not round the same way: nvcc
-// contracts a*b+c into one FMA (one rounding instead of two) wherever it likes, the host
-// build (x86-64, ISO C++, no -march) never does, and device sqrt/sin/cos/atan2 may differ
-// from glibc's by an ulp or two. In a length-n sum every contraction moves the result by up
-// to one rounding of a partial sum, so two correct results differ by about n ulps of the
-// largest partial sum, times the conditioning of what follows (solves, inverses, chains of
-// products). We compare |host - device| <= tol * max(1, |host|):
-//   float:  1e-5  (~84 ulps at 1): covers n = 12 sums and well-conditioned solves/inverses.
-//   double: 1e-12 (~4500 ulps at 1): the same n-ulp argument gives ~1e-14 for products; the
-//           headroom covers solves and inverses of sizes up to 16 with condition number ~1e3.
-// max(1, |x|) keeps entries near zero (cancellation) from demanding a relative accuracy
-// neither side has. A layout, indexing or aliasing bug moves results by O(1): far outside.
+// Device comparison harness for the linalg test cases, device side: one kernel per (case,
+// scalar type), one thread per instance, and the table of their launchers that the host side
+// (device_harness.h) pairs with the same cases run on the host. Only the cases' device code
+// is compiled here.
 #pragma once
 
 #include <cuda_runtime.h>
-#include <gtest/gtest.h>
 
-#include <algorithm>
-#include <cmath>
 #include <cstddef>
-#include <limits>
-#include <random>
-#include <sstream>
-#include <string>
 #include <type_traits>
 #include <vector>
 
 #include "linalg/case.h"
+#include "linalg/device_harness.h"
 
 namespace gto::test {
-
-/// Fails the current test (fatally: returns from the enclosing void function) if a CUDA
-/// runtime call does not return cudaSuccess; the message names the call and the error.
-#define GTO_CUDA_ASSERT(call)                                                             \
-  do {                                                                                    \
-    const cudaError_t gtoErr_ = (call);                                                   \
-    ASSERT_EQ(gtoErr_, cudaSuccess) << #call << " failed: " << cudaGetErrorName(gtoErr_) \
-                                    << ": " << cudaGetErrorString(gtoErr_);               \
-  } while (0)
-
-/// Why CUDA device tests cannot run here, or an empty string if a device is usable.
-/// Asked once per process (cudaGetDeviceCount); the answer is cached.
-inline const std::string& cudaUnavailableReason() {
-  static const std::string reason = [] {
-    int count = 0;
-    const cudaError_t err = cudaGetDeviceCount(&count);
-    if (err != cudaSuccess) {
-      (void)cudaGetLastError();  // clear it, so later checked calls do not report it
-      return std::string("no usable CUDA device: cudaGetDeviceCount failed: ") +
-             cudaGetErrorName(err) + ": " + cudaGetErrorString(err);
-    }
-    if (count == 0) return std::string("no CUDA device present (cudaGetDeviceCount returned 0)");
-    return std::string();
-  }();
-  return reason;
-}
-
-/// Skips the current test with the reason when no CUDA device is usable.
-#define GTO_SKIP_WITHOUT_CUDA()                                                        \
-  do {                                                                                 \
-    if (!::gto::test::cudaUnavailableReason().empty())                                 \
-      GTEST_SKIP() << ::gto::test::cudaUnavailableReason();                            \
-  } while (0)
-
-/// Relative tolerance for host/device agreement of scalar type T (see the file comment).
-template <typename T>
-constexpr double deviceTolerance() {
-  static_assert(std::is_same_v<T, float> || std::is_same_v<T, double>, "float or double");
-  return std::is_same_v<T, float> ? 1e-5 : 1e-12;
-}
 
 /// Case::kMaySpill<T> if the case declares that variable template, else false. A case sets
 /// it (with a comment saying why) only where its size cannot fit the register file, e.g. a
@@ -108,136 +50,26 @@ __global__ void runMaySpillCaseKernel(const T* __restrict__ in, T* __restrict__ 
   runCaseInstance<Case, T>(in, out, instances);
 }
 
-/// Device buffer of n elements of T, freed on scope exit (a failed free is reported).
-template <typename T>
-class DeviceBuffer {
- public:
-  DeviceBuffer() = default;
-  DeviceBuffer(const DeviceBuffer&) = delete;
-  DeviceBuffer& operator=(const DeviceBuffer&) = delete;
-  ~DeviceBuffer() {
-    if (ptr_ != nullptr) {
-      const cudaError_t err = cudaFree(ptr_);
-      EXPECT_EQ(err, cudaSuccess) << "cudaFree failed: " << cudaGetErrorString(err);
-    }
-  }
-  /// Address of the pointer, for cudaMalloc.
-  void** slot() { return reinterpret_cast<void**>(&ptr_); }
-  /// Device pointer (null until allocated).
-  T* get() const { return ptr_; }
-
- private:
-  T* ptr_ = nullptr;
-};
-
-/// Carries a type through a generic lambda's argument.
-template <typename T>
-struct TypeTag {
-  using type = T;
-};
-
-/// Number of random instances of each case run per test (one thread each).
-constexpr int kDeviceInstances = 16;
-
-/// Runs Case on host and device for T and checks agreement; fatal failures return early.
-/// Inputs: one std::mt19937 seeded with kSeed, drawn instance after instance, so instance 0
-/// sees the same input as the host test's first draw.
+/// Launches (Case, T)'s kernel on n instances; in and out are device pointers.
 template <typename Case, typename T>
-void compareHostAndDevice() {
-  constexpr int kIn = Case::kIn;
-  constexpr int kOut = Case::kOut;
-  static_assert(kIn >= 0 && kOut > 0, "a case must write at least one output");
-  constexpr int n = kDeviceInstances;
-
-  std::mt19937 rng(kSeed);
-  std::vector<T> in(static_cast<std::size_t>(n) * std::max(kIn, 1), T(0));
-  for (int k = 0; k < n; ++k) Case::template makeInput<T>(rng, in.data() + k * kIn);
-
-  // NaN-prefilled outputs: an output the case forgets to write shows up as NaN.
-  std::vector<T> hostOut(static_cast<std::size_t>(n) * kOut, std::numeric_limits<T>::quiet_NaN());
-  for (int k = 0; k < n; ++k) Case::template run<T>(in.data() + k * kIn, hostOut.data() + k * kOut);
-
-  DeviceBuffer<T> dIn, dOut;
-  const std::size_t inBytes = in.size() * sizeof(T), outBytes = hostOut.size() * sizeof(T);
-  GTO_CUDA_ASSERT(cudaMalloc(dIn.slot(), inBytes));
-  GTO_CUDA_ASSERT(cudaMalloc(dOut.slot(), outBytes));
-  GTO_CUDA_ASSERT(cudaMemcpy(dIn.get(), in.data(), inBytes, cudaMemcpyHostToDevice));
-  GTO_CUDA_ASSERT(cudaMemset(dOut.get(), 0xFF, outBytes));  // all-ones bits: NaN in float and double
+cudaError_t launchCase(const void* in, void* out, int n) {
   constexpr int kBlock = 64;
   const int blocks = (n + kBlock - 1) / kBlock;
+  const T* dIn = static_cast<const T*>(in);
+  T* dOut = static_cast<T*>(out);
   if constexpr (CaseMaySpill<Case, T>::value)
-    runMaySpillCaseKernel<Case, T><<<blocks, kBlock>>>(dIn.get(), dOut.get(), n);
+    runMaySpillCaseKernel<Case, T><<<blocks, kBlock>>>(dIn, dOut, n);
   else
-    runCaseKernel<Case, T><<<blocks, kBlock>>>(dIn.get(), dOut.get(), n);
-  GTO_CUDA_ASSERT(cudaGetLastError());
-  GTO_CUDA_ASSERT(cudaDeviceSynchronize());
-  std::vector<T> devOut(hostOut.size());
-  GTO_CUDA_ASSERT(cudaMemcpy(devOut.data(), dOut.get(), outBytes, cudaMemcpyDeviceToHost));
-
-  const double tol = deviceTolerance<T>();
-  int bad = 0;
-  double worst = 0.0;
-  std::ostringstream report;
-  for (int k = 0; k < n; ++k) {
-    for (int o = 0; o < kOut; ++o) {
-      const double h = hostOut[k * kOut + o], d = devOut[k * kOut + o];
-      double err;
-      if (!std::isfinite(h))
-        err = HUGE_VAL;  // cases write every output and never produce inf/NaN from their inputs
-      else
-        err = std::abs(h - d) / std::max(1.0, std::abs(h));  // NaN when d is NaN
-      if (!(err <= tol)) {
-        if (++bad <= 8)
-          report << "\n  instance " << k << ", output " << o << ": host " << h << ", device " << d
-                 << (std::isfinite(h) ? "" : " (host result not finite: unwritten output?)");
-        worst = std::isnan(err) ? HUGE_VAL : std::max(worst, err);
-      }
-    }
-  }
-  EXPECT_EQ(bad, 0) << Case::kName << " (" << (std::is_same_v<T, float> ? "float" : "double")
-                    << "): " << bad << " of " << n * kOut << " outputs differ by more than " << tol
-                    << " relative to max(1, |host|); worst " << worst << ";" << report.str()
-                    << (bad > 8 ? "\n  ..." : "");
+    runCaseKernel<Case, T><<<blocks, kBlock>>>(dIn, dOut, n);
+  return cudaGetLastError();
 }
 
-/// The test name of (Case, T): kName with every character other than [A-Za-z0-9] turned into
-/// '_' (so names work in --gtest_filter and ctest -R), then "_float" or "_double".
-template <typename Case, typename T>
-std::string deviceTestName() {
-  std::string name = Case::kName;
-  for (char& c : name)
-    if (!((c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9'))) c = '_';
-  while (!name.empty() && name.back() == '_') name.pop_back();
-  return name + (std::is_same_v<T, float> ? "_float" : "_double");
-}
-
-/// One registered test: Case run on host and device for T (skips without a GPU).
-template <typename Case, typename T>
-class DeviceCaseTest : public ::testing::Test {
- public:
-  void TestBody() override {
-    GTO_SKIP_WITHOUT_CUDA();
-    compareHostAndDevice<Case, T>();
-  }
-};
-
-/// Registers suite.<name>_float and suite.<name>_double for every case of a CaseList and
-/// returns the names registered. Registration by a fold over the list (::testing::RegisterTest)
-/// rather than gtest's typed tests: those recurse once per type, and nvcc's front end stops
-/// at a few hundred ("excessive recursion"), fewer than our cases x scalar types.
+/// The device runs of a CaseList: float for every case, then double (the order
+/// registerDeviceTests expects).
 template <typename... Cs>
-std::vector<std::string> registerDeviceTests(const char* suite, CaseList<Cs...>) {
-  std::vector<std::string> names;
-  auto one = [&](auto caseTag, auto scalarTag) {
-    using C = typename decltype(caseTag)::type;
-    using T = typename decltype(scalarTag)::type;
-    names.push_back(deviceTestName<C, T>());
-    ::testing::RegisterTest(suite, names.back().c_str(), nullptr, C::kName, __FILE__, __LINE__,
-                            []() -> ::testing::Test* { return new DeviceCaseTest<C, T>(); });
-  };
-  (one(TypeTag<Cs>{}, TypeTag<float>{}), ...);
-  (one(TypeTag<Cs>{}, TypeTag<double>{}), ...);
-  return names;
+std::vector<DeviceRun> deviceRuns(CaseList<Cs...>) {
+  return {DeviceRun{Cs::kName, Cs::kIn, Cs::kOut, sizeof(float), &launchCase<Cs, float>}...,
+          DeviceRun{Cs::kName, Cs::kIn, Cs::kOut, sizeof(double), &launchCase<Cs, double>}...};
 }
 
 }  // namespace gto::test
