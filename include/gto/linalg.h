@@ -28,6 +28,6 @@
 #include "gto/linalg/core.h"
 
 // ---- Factorizations and rotations (added by their owners) ---------------------------------
-// #include "gto/linalg/lu.h"
-// #include "gto/linalg/cholesky.h"
-// #include "gto/linalg/rotation.h"
+#include "gto/linalg/lu.h"
+#include "gto/linalg/cholesky.h"
+#include "gto/linalg/rotation.h"

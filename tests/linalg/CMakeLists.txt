@@ -6,6 +6,10 @@ target_sources(gto_tests PRIVATE
   core_block_test.cpp
   core_reduce_test.cpp
   core_static_test.cpp
+  decomp_lu_test.cpp
+  decomp_cholesky_test.cpp
+  decomp_rotation_test.cpp
+  decomp_cases_test.cpp
 )
 if(GTO_HAVE_CUDA)
   target_sources(gto_tests PRIVATE

@@ -1,0 +1,100 @@
+/// @file
+/// What the fixed-size factorizations (Lu, Llt, Ldlt) share: the status they end with, the
+/// machine epsilon their default pivot tolerances are measured in, their unroll macro and
+/// their triangular substitutions.
+#pragma once
+
+#include "gto/config.h"
+#include "gto/linalg/matrix.h"
+
+/// Unroll for the factorizations' O(N^3) loops: full in device code (constant indices keep
+/// the factors in registers), left to the compiler on the host, where forcing it costs
+/// minutes of g++ time per 16x16 instantiation and buys nothing (a CPU indexes memory).
+#if defined(__CUDA_ARCH__)
+#define GTO_FACTOR_UNROLL GTO_UNROLL
+#else
+#define GTO_FACTOR_UNROLL
+#endif
+
+namespace gto {
+
+/// Outcome of a factorization; anything but kOk means solves and inverses are meaningless
+/// (they stay finite where the input was, but must not be used).
+enum class FactorStatus : int {
+  kOk = 0,                   ///< Every pivot passed the relative test; results are usable.
+  kSingular = 1,             ///< A pivot was zero, NaN or tiny relative to its scale (LU, LDLT).
+  kNotPositiveDefinite = 2,  ///< A Cholesky pivot was not positive relative to its scale (LLT).
+};
+
+/// Machine epsilon of T (float or double); a plain constant, so device code needs no
+/// --expt-relaxed-constexpr for std::numeric_limits.
+template <typename T>
+struct Epsilon;
+/// Machine epsilon of float: 2^-23.
+template <>
+struct Epsilon<float> {
+  /// The value.
+  static constexpr float value = 1.1920928955078125e-07f;
+};
+/// Machine epsilon of double: 2^-52.
+template <>
+struct Epsilon<double> {
+  /// The value.
+  static constexpr double value = 2.220446049250313080847263336181640625e-16;
+};
+
+namespace detail {
+
+/// Solves L Y = B in place (L lower triangular; unit diagonal when invDiag is null).
+template <typename T, int N, int C>
+GTO_HD_INLINE void forwardSubstitute(const Matrix<T, N, N>& l, const T* invDiag, Matrix<T, N, C>& x) {
+  GTO_FACTOR_UNROLL
+  for (int i = 0; i < N; ++i) {
+    GTO_FACTOR_UNROLL
+    for (int k = 0; k < i; ++k) {
+      GTO_FACTOR_UNROLL
+      for (int j = 0; j < C; ++j) x(i, j) -= l(i, k) * x(k, j);
+    }
+    if (invDiag != nullptr) {
+      GTO_FACTOR_UNROLL
+      for (int j = 0; j < C; ++j) x(i, j) *= invDiag[i];
+    }
+  }
+}
+
+/// Solves L^T Y = B in place (L lower triangular; unit diagonal when invDiag is null).
+template <typename T, int N, int C>
+GTO_HD_INLINE void backSubstituteTransposed(const Matrix<T, N, N>& l, const T* invDiag,
+                                            Matrix<T, N, C>& x) {
+  GTO_FACTOR_UNROLL
+  for (int i = N - 1; i >= 0; --i) {
+    GTO_FACTOR_UNROLL
+    for (int k = i + 1; k < N; ++k) {
+      GTO_FACTOR_UNROLL
+      for (int j = 0; j < C; ++j) x(i, j) -= l(k, i) * x(k, j);
+    }
+    if (invDiag != nullptr) {
+      GTO_FACTOR_UNROLL
+      for (int j = 0; j < C; ++j) x(i, j) *= invDiag[i];
+    }
+  }
+}
+
+/// Solves U Y = B in place (U upper triangular, its diagonal's reciprocals in invDiag).
+template <typename T, int N, int C>
+GTO_HD_INLINE void backSubstitute(const Matrix<T, N, N>& u, const T* invDiag, Matrix<T, N, C>& x) {
+  GTO_FACTOR_UNROLL
+  for (int i = N - 1; i >= 0; --i) {
+    GTO_FACTOR_UNROLL
+    for (int k = i + 1; k < N; ++k) {
+      GTO_FACTOR_UNROLL
+      for (int j = 0; j < C; ++j) x(i, j) -= u(i, k) * x(k, j);
+    }
+    GTO_FACTOR_UNROLL
+    for (int j = 0; j < C; ++j) x(i, j) *= invDiag[i];
+  }
+}
+
+}  // namespace detail
+
+}  // namespace gto

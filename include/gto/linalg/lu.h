@@ -1,0 +1,152 @@
+/// @file
+/// Lu<T, N>: fixed-size LU factorization with partial (row) pivoting, P A = L U, for host
+/// and device; solve, inverse, determinant, and a status instead of silent inf/NaN.
+#pragma once
+
+#include "gto/config.h"
+#include "gto/linalg/factor_common.h"
+#include "gto/linalg/matrix.h"
+#include "gto/linalg/scalar_math.h"
+
+namespace gto {
+
+/// LU factorization with partial pivoting of a square N x N matrix: P A = L U, L unit lower
+/// triangular, U upper triangular, P the row permutation (LAPACK getrf's choice of pivot:
+/// the largest magnitude in the column, first one on ties, as Eigen's PartialPivLU).
+///
+/// Every loop's bounds are compile-time after unrolling the loops around it, and device code
+/// unrolls them all, where the
+/// data-dependent row swaps are selects over all candidate rows, so no index is a runtime
+/// value: in a kernel the factors stay in registers (as long as N*N of them fit). Host and
+/// device do the same arithmetic in the same order (swaps are exact either way).
+/// Pivot test: the factorization reports kSingular when some |u_kk| <= relTol * max|a_ij|,
+/// or when A has an inf or NaN entry. Row scaling matters to that test, as it does to partial pivoting itself.
+template <typename T, int N>
+class Lu {
+ public:
+  /// Default relative pivot tolerance: N machine epsilons.
+  static constexpr T kDefaultRelTol = T(N) * Epsilon<T>::value;
+
+  /// Factors a; reports kSingular when a pivot is below relTol times the largest |a_ij|.
+  GTO_HD explicit Lu(const Matrix<T, N, N>& a, T relTol = kDefaultRelTol) : lu_(a) {
+    // The pivot tolerance's scale, and a sum that is inf or NaN iff some entry is: a NaN
+    // need not reach a pivot (pivot search skips it), so it is caught here.
+    T maxAbsA = T(0), sumAbsA = T(0);
+    GTO_FACTOR_UNROLL
+    for (int k = 0; k < N * N; ++k) {
+      maxAbsA = gto::abs(a[k]) > maxAbsA ? gto::abs(a[k]) : maxAbsA;
+      sumAbsA += gto::abs(a[k]);
+    }
+    T minPivot = T(0), maxPivot = T(0);
+    swapParity_ = false;
+
+    GTO_FACTOR_UNROLL
+    for (int k = 0; k < N; ++k) {
+      // Pivot: the largest |a_ik| on or below the diagonal ('>' keeps the first on ties).
+      int p = k;
+      T best = gto::abs(lu_(k, k));
+      GTO_FACTOR_UNROLL
+      for (int i = k + 1; i < N; ++i) {
+        if (gto::abs(lu_(i, k)) > best) {
+          best = gto::abs(lu_(i, k));
+          p = i;
+        }
+      }
+      pivots_[k] = p;
+      swapParity_ = swapParity_ != (p != k);
+      swapRows(lu_, k, p);  // whole rows, L's columns too, as getrf does
+      // Eliminate below the pivot. A zero pivot means the whole column below is zero too
+      // (it is the largest), so a zero reciprocal makes this step the exact no-op it should
+      // be instead of 0 * inf = NaN.
+      const T pivot = lu_(k, k);
+      const T inv = pivot != T(0) ? T(1) / pivot : T(0);
+      invDiag_[k] = inv;
+      GTO_FACTOR_UNROLL
+      for (int i = k + 1; i < N; ++i) {
+        const T l = lu_(i, k) * inv;
+        lu_(i, k) = l;
+        GTO_FACTOR_UNROLL
+        for (int j = k + 1; j < N; ++j) lu_(i, j) -= l * lu_(k, j);
+      }
+      const T absPivot = gto::abs(pivot);
+      minPivot = (k == 0 || absPivot < minPivot) ? absPivot : minPivot;
+      maxPivot = absPivot > maxPivot ? absPivot : maxPivot;
+    }
+    pivotRatio_ = maxPivot > T(0) ? minPivot / maxPivot : T(0);
+    const bool finite = sumAbsA - sumAbsA == T(0);
+    status_ = (finite && minPivot > relTol * maxAbsA) ? FactorStatus::kOk : FactorStatus::kSingular;
+  }
+
+  /// How the factorization ended; kOk is needed for solve() and inverse() to mean anything.
+  GTO_HD_INLINE FactorStatus status() const { return status_; }
+  /// True when status() is kOk.
+  GTO_HD_INLINE bool ok() const { return status_ == FactorStatus::kOk; }
+  /// min|u_kk| / max|u_kk|: a cheap ill-conditioning indicator (not a bound on cond(A)).
+  GTO_HD_INLINE T pivotRatio() const { return pivotRatio_; }
+  /// L (strictly below the diagonal, unit diagonal implied) and U (on and above) packed.
+  GTO_HD_INLINE const Matrix<T, N, N>& packedLu() const { return lu_; }
+  /// Row swapped with row k at step k (LAPACK's ipiv, zero-based): P is their product.
+  GTO_HD_INLINE int pivot(int k) const { return pivots_[k]; }
+
+  /// Solves A X = B for X (B: N x C, each column a right-hand side).
+  template <int C>
+  GTO_HD Matrix<T, N, C> solve(const Matrix<T, N, C>& b) const {
+    Matrix<T, N, C> x = b;
+    // Apply P: the swaps in the order they were made.
+    GTO_FACTOR_UNROLL
+    for (int k = 0; k < N; ++k) swapRows(x, k, pivots_[k]);
+    detail::forwardSubstitute(lu_, static_cast<const T*>(nullptr), x);  // unit lower L
+    detail::backSubstitute(lu_, invDiag_, x);                             // U
+    return x;
+  }
+
+  /// A^-1, by solving against the identity.
+  GTO_HD Matrix<T, N, N> inverse() const { return solve(Matrix<T, N, N>::identity()); }
+
+  /// det(A) = (-1)^swaps * prod u_kk; exact zero when a pivot was zero, valid whatever status().
+  GTO_HD T determinant() const {
+    T det = swapParity_ ? T(-1) : T(1);
+    GTO_FACTOR_UNROLL
+    for (int k = 0; k < N; ++k) det *= lu_(k, k);
+    return det;
+  }
+
+ private:
+  /// Swaps rows k and p >= k of m; p is a runtime value. In device code k is a constant
+  /// (the caller's loop is unrolled) and the swap is a select over every candidate row
+  /// i > k, so no index is a runtime value and m stays in registers; the host swaps directly.
+  template <int C>
+  GTO_HD_INLINE static void swapRows(Matrix<T, N, C>& m, int k, int p) {
+#if defined(__CUDA_ARCH__)
+    GTO_UNROLL
+    for (int i = k + 1; i < N; ++i) {
+      const bool take = (i == p);
+      GTO_UNROLL
+      for (int j = 0; j < C; ++j) {
+        const T rowK = m(k, j);
+        m(k, j) = take ? m(i, j) : rowK;
+        m(i, j) = take ? rowK : m(i, j);
+      }
+    }
+#else
+    if constexpr (N > 1) {  // for N = 1, g++ cannot see that p == 0 and warns on m(p, j)
+      if (p != k) {
+        for (int j = 0; j < C; ++j) {
+          const T rowK = m(k, j);
+          m(k, j) = m(p, j);
+          m(p, j) = rowK;
+        }
+      }
+    }
+#endif
+  }
+
+  Matrix<T, N, N> lu_;  ///< L below the diagonal, U on and above.
+  T invDiag_[N];        ///< 1 / u_kk, or 0 where u_kk == 0 (keeps solves finite).
+  int pivots_[N];       ///< LAPACK-style ipiv: step k swapped rows k and pivots_[k].
+  bool swapParity_;     ///< Odd number of actual swaps: det changes sign.
+  T pivotRatio_;        ///< min|u_kk| / max|u_kk|.
+  FactorStatus status_;
+};
+
+}  // namespace gto

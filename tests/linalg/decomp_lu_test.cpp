@@ -1,0 +1,115 @@
+// gto::Lu against Eigen's PartialPivLU: sizes 1..16, float and double, seeded random
+// inputs; singular and NaN inputs must be reported, never turned into NaN results silently.
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <limits>
+#include <random>
+
+#include "gto/linalg/lu.h"
+#include "linalg/decomp_test_util.h"
+
+namespace {
+
+using gto::test::MatX;
+using gto::test::maxRelDiff;
+using gto::test::toDynamic;
+
+// Compares every result of gto::Lu with Eigen's for one matrix.
+template <typename T, int N>
+void expectLuMatchesEigen(const gto::Matrix<T, N, N>& a, std::mt19937& rng, const char* what) {
+  SCOPED_TRACE(::testing::Message() << what << " N=" << N);
+  const MatX<T> ae = toDynamic(a);
+  const Eigen::PartialPivLU<MatX<T>> ref(ae);
+  // Forward error of a backward-stable solve: about N eps cond(A). (Not ref.rcond(): its
+  // estimator trips g++'s -Wmaybe-uninitialized inside Eigen.)
+  const MatX<double> ad = ae.template cast<double>();
+  const double cond = ad.cwiseAbs().rowwise().sum().maxCoeff() *
+                      ad.inverse().cwiseAbs().rowwise().sum().maxCoeff();
+  const double tol = std::max(gto::test::decompTolerance<T>(), 20.0 * N * gto::Epsilon<T>::value * cond);
+  const gto::Lu<T, N> lu(a);
+  ASSERT_TRUE(lu.ok()) << "pivot ratio " << lu.pivotRatio();
+
+  // Same pivot choices, so the same packed factors (up to rounding).
+  MatX<T> pa = ae;
+  for (int k = 0; k < N; ++k) pa.row(k).swap(pa.row(lu.pivot(k)));
+  EXPECT_LT(maxRelDiff(MatX<T>(ref.permutationP() * ae), pa), 1e-30) << "pivot rows differ from Eigen's";
+  EXPECT_LT(maxRelDiff(toDynamic(lu.packedLu()), ref.matrixLU()), tol);
+
+  const gto::Vector<T, N> b = gto::test::randomMatrix<T, N, 1>(rng);
+  const gto::Matrix<T, N, 3> b3 = gto::test::randomMatrix<T, N, 3>(rng);
+  EXPECT_LT(maxRelDiff(toDynamic(lu.solve(b)), ref.solve(toDynamic(b))), tol);
+  EXPECT_LT(maxRelDiff(toDynamic(lu.solve(b3)), ref.solve(toDynamic(b3))), tol);
+  EXPECT_LT(maxRelDiff(toDynamic(lu.inverse()), ref.inverse()), tol);
+  const double det = lu.determinant(), detRef = ref.determinant();
+  EXPECT_LE(std::abs(det - detRef), tol * std::abs(detRef)) << det << " vs " << detRef;
+}
+
+template <typename T>
+void sweepSizes() {
+  std::mt19937 rng(gto::test::kSeed);
+  gto::test::forEachSize<16>([&](auto n) {
+    constexpr int N = decltype(n)::value;
+    expectLuMatchesEigen<T, N>(gto::test::randomDiagonallyDominant<T, N>(rng), rng, "dominant");
+    // Plain random matrices make partial pivoting actually swap rows.
+    expectLuMatchesEigen<T, N>(gto::test::randomMatrix<T, N, N>(rng), rng, "random");
+  });
+}
+
+TEST(Lu, MatchesEigenFloat) { sweepSizes<float>(); }
+TEST(Lu, MatchesEigenDouble) { sweepSizes<double>(); }
+
+template <typename T>
+void expectSingularReported() {
+  std::mt19937 rng(gto::test::kSeed + 1);
+  gto::test::forEachSize<16>([&](auto n) {
+    constexpr int N = decltype(n)::value;
+    SCOPED_TRACE(::testing::Message() << "N=" << N);
+    // All zero: det 0, status singular, solves finite.
+    const gto::Lu<T, N> zero(gto::Matrix<T, N, N>::zero());
+    EXPECT_EQ(zero.status(), gto::FactorStatus::kSingular);
+    EXPECT_EQ(zero.determinant(), T(0));
+    const auto x0 = zero.solve(gto::Vector<T, N>::constant(T(1)));
+    for (int k = 0; k < N; ++k) EXPECT_TRUE(std::isfinite(x0[k]));
+    if constexpr (N >= 2) {
+      // Rank N-1: the last row is a combination of the first two.
+      gto::Matrix<T, N, N> a = gto::test::randomDiagonallyDominant<T, N>(rng);
+      for (int j = 0; j < N; ++j) a(N - 1, j) = T(0.5) * a(0, j) - T(2) * a(N > 2 ? 1 : 0, j);
+      const gto::Lu<T, N> lu(a);
+      EXPECT_FALSE(lu.ok()) << "pivot ratio " << lu.pivotRatio();
+      // Hadamard: |det| <= prod ||row_i||; rounding leaves a few eps of that.
+      double hadamard = 1.0;
+      for (int i = 0; i < N; ++i) hadamard *= static_cast<double>(toDynamic(a).row(i).norm());
+      EXPECT_LE(std::abs(lu.determinant()), 100.0 * N * gto::Epsilon<T>::value * hadamard);
+    }
+    // NaN input must fail the pivot test rather than pass NaN on as a result.
+    gto::Matrix<T, N, N> bad = gto::Matrix<T, N, N>::identity();
+    bad(N - 1, 0) = std::numeric_limits<T>::quiet_NaN();
+    EXPECT_FALSE((gto::Lu<T, N>(bad).ok()));
+  });
+}
+
+TEST(Lu, ReportsSingularFloat) { expectSingularReported<float>(); }
+TEST(Lu, ReportsSingularDouble) { expectSingularReported<double>(); }
+
+TEST(Lu, TightToleranceFlagsIllConditioned) {
+  // diag(1, 1e-9): fine for the default tolerance in double, flagged at relTol 1e-6.
+  gto::Matrix<double, 2, 2> a = gto::Matrix<double, 2, 2>::identity();
+  a(1, 1) = 1e-9;
+  EXPECT_TRUE((gto::Lu<double, 2>(a).ok()));
+  const gto::Lu<double, 2> strict(a, 1e-6);
+  EXPECT_EQ(strict.status(), gto::FactorStatus::kSingular);
+  EXPECT_DOUBLE_EQ(strict.pivotRatio(), 1e-9);
+  EXPECT_DOUBLE_EQ(strict.determinant(), 1e-9);
+}
+
+TEST(Lu, DeterminantSignFollowsSwaps) {
+  // A permutation matrix with one transposition: det -1; the identity: +1.
+  gto::Matrix<double, 3, 3> p = gto::Matrix<double, 3, 3>::zero();
+  p(0, 1) = p(1, 0) = p(2, 2) = 1.0;
+  EXPECT_DOUBLE_EQ((gto::Lu<double, 3>(p).determinant()), -1.0);
+  EXPECT_DOUBLE_EQ((gto::Lu<double, 3>(gto::Matrix<double, 3, 3>::identity()).determinant()), 1.0);
+}
+
+}  // namespace
