@@ -9,7 +9,7 @@ set(GTO_COMPILE_FAIL_SNIPPETS
   me_out_of_range         # me<3, 0>() on a 3x3
   ve_on_matrix            # ve<0>() on a 3x3
   cross_of_4_vectors      # cross of 4-vectors
-  # lu_non_square         # LU of a 2x3: added with gto/linalg/lu.h
+  lu_non_square           # LU of a 2x3
   block_out_of_range      # block<2, 2, 2, 2>() of a 3x3
 )
 foreach(snippet IN LISTS GTO_COMPILE_FAIL_SNIPPETS)

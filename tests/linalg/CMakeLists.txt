@@ -1,6 +1,7 @@
 # Linalg tests: host sources always; device comparisons only with CUDA.
 target_sources(gto_tests PRIVATE
   matrix_base_test.cpp
+  sincos_test.cpp
   core_cwise_test.cpp
   core_product_test.cpp
   core_block_test.cpp
@@ -15,8 +16,10 @@ if(GTO_HAVE_CUDA)
   target_sources(gto_tests PRIVATE
     linalg_device_test.cu       # kernels (nvcc, device code of every case)
     linalg_device_compare.cpp   # host reference runs and comparisons (g++)
+    linalg_device_decomp_test.cu      # the same for LU, Cholesky and rotations
+    linalg_device_decomp_compare.cpp
   )
   # The host side only produces reference results: -O0 (the last -O wins) halves its compile
   # time; without -ffast-math the results are the same as at -O3.
-  set_source_files_properties(linalg_device_compare.cpp TARGET_DIRECTORY gto_tests PROPERTIES COMPILE_OPTIONS -O0)
+  set_source_files_properties(linalg_device_compare.cpp linalg_device_decomp_compare.cpp TARGET_DIRECTORY gto_tests PROPERTIES COMPILE_OPTIONS -O0)
 endif()

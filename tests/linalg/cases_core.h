@@ -601,8 +601,10 @@ using SizeSweep = CaseList<Case<1>, Case<2>, Case<3>, Case<4>, Case<5>, Case<6>,
 
 template <int N>
 using SquareProduct = ProductCase<N, N, N>;
+/// N x N times N x 1; for N = 1 a 1 x 2 row times a 2 x 1 column, since 1 x 1 x 1 is already
+/// SquareProduct<1> (the harness requires distinct case names).
 template <int N>
-using MatVecProduct = ProductCase<N, N, 1>;
+using MatVecProduct = ProductCase<N, (N == 1 ? 2 : N), 1>;
 template <int N>
 using SquareOuter = OuterCase<N, N>;
 

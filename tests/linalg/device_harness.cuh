@@ -15,17 +15,24 @@
 
 namespace gto::test {
 
-/// Case::kMaySpill<T> if the case declares that variable template, else false. A case sets
-/// it (with a comment saying why) only where its size cannot fit the register file, e.g. a
-/// live 12x12 double temporary (288 of the 255 registers a thread may have):
-///   template <typename T> static constexpr bool kMaySpill = sizeof(T) == 8 && N >= 11;
-/// Its kernel then has another name, which the register-residency check (tests/resources)
-/// lists as exempt instead of failing on.
+/// Does a case's data (kIn inputs and kOut outputs, all held as Matrix values by run()) need
+/// more than the ~200 registers a thread can give data (255 minus addresses and loop state)?
+/// Then spilling is register pressure by arithmetic, not a failure of compile-time indexing.
+template <typename Case, typename T>
+constexpr bool dataExceedsRegisters() {
+  return (Case::kIn + Case::kOut) * int(sizeof(T) / 4) > 200;
+}
+
+/// Case::kMaySpill<T> if the case declares that variable template (for cases whose live
+/// temporaries, not their inputs, exceed the register file, e.g. a 16x16 double factor and
+/// its inverse), else dataExceedsRegisters. Such a case's kernel has another name, which the
+/// register-residency check (tests/resources) lists as exempt instead of failing on; every
+/// other kernel must keep everything in registers.
 template <typename Case, typename T, typename = void>
-struct CaseMaySpill : std::false_type {};
+struct CaseMaySpill : std::bool_constant<dataExceedsRegisters<Case, T>()> {};
 template <typename Case, typename T>
 struct CaseMaySpill<Case, T, std::void_t<decltype(Case::template kMaySpill<T>)>>
-    : std::bool_constant<Case::template kMaySpill<T>> {};
+    : std::bool_constant<Case::template kMaySpill<T> || dataExceedsRegisters<Case, T>()> {};
 
 /// Instance k of Case: reads in[k * kIn ..], writes out[k * kOut ..].
 template <typename Case, typename T>

@@ -10,6 +10,7 @@ set(GTO_RESOURCE_CHECKS
   # Every kernel of the linalg device test; runMaySpillCaseKernel runs the cases that declare
   # kMaySpill<T> (sizes that cannot fit the register file; see tests/linalg/device_harness.cuh).
   "linalg_device_test|tests/linalg/linalg_device_test.cu|.*|runMaySpillCaseKernel"
+  "linalg_device_decomp_test|tests/linalg/linalg_device_decomp_test.cu|.*|runMaySpillCaseKernel"
   # The compile-time-indexed reduction kernels: matReduceTree<K, StaticOps> and
   # matReduceOnePass<StaticOps> (names as cuda/matreduce.cu documents them). The runtime-
   # indexed (DynamicOps) and Eigen ones are baselines and may use local memory.

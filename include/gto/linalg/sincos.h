@@ -5,7 +5,8 @@
 /// array lands in local memory: a kernel that calls two of them reports a 32-byte (float) or
 /// 40-byte (double) stack frame, even though the path only runs for |x| > ~1e5. Our kernels
 /// must not touch local memory, and our angles are moderate, so these functions reduce with
-/// a three-part Cody-Waite split of pi/2 and evaluate minimax polynomials on [-pi/4, pi/4]
+/// a three-part Cody-Waite split of pi/2 (fdlibm's pio2_1, pio2_2, pio2_2t: the first two
+/// 33 bits each, so q times them is exact for |q| < 2^20) and evaluate minimax polynomials on [-pi/4, pi/4]
 /// (fdlibm's for double, Cephes' for float).
 ///
 /// Contract: within a few ulps of the true value for |x| <= 8192 (float) and |x| <= 1e6
@@ -56,7 +57,7 @@ GTO_HD_INLINE void sincos(T x, T* s, T* c) {
     const double xc = x > 1e15 ? 1e15 : (x < -1e15 ? -1e15 : x);
     const double qd = detail::roundNearest(xc * 0.63661977236758134308);
     q = static_cast<long long>(qd);
-    r = ((xc - qd * 1.57079632673412561417e+00) - qd * 6.07710050650619224932e-11) -
+    r = ((xc - qd * 1.57079632673412561417e+00) - qd * 6.07710050630396597660e-11) -
         qd * 2.02226624879595063154e-21;
     z = r * r;
     sr = r + r * z *
