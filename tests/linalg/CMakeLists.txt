@@ -2,16 +2,25 @@
 target_sources(gto_tests PRIVATE
   matrix_base_test.cpp
   sincos_test.cpp
-  core_cwise_test.cpp
-  core_product_test.cpp
-  core_block_test.cpp
-  core_reduce_test.cpp
   core_static_test.cpp
-  decomp_lu_test.cpp
-  decomp_cholesky_test.cpp
   decomp_rotation_test.cpp
-  decomp_cases_test.cpp
 )
+# The Eigen-reference sweeps (every op at sizes 1..12/16, float and double) instantiate
+# thousands of fully unrolled functions; under ASan/UBSan instrumentation one such file takes
+# ~6 CPU-minutes even at -O0, which CI's 2 cores cannot afford. They are pure header
+# arithmetic on fixed-size arrays, covered by the main build and on the device; the
+# sanitizer build runs the rest.
+if(NOT GTO_SANITIZE)
+  target_sources(gto_tests PRIVATE
+    core_cwise_test.cpp
+    core_product_test.cpp
+    core_block_test.cpp
+    core_reduce_test.cpp
+    decomp_lu_test.cpp
+    decomp_cholesky_test.cpp
+    decomp_cases_test.cpp
+  )
+endif()
 if(GTO_HAVE_CUDA)
   target_sources(gto_tests PRIVATE
     linalg_device_test.cu       # kernels (nvcc, device code of every case)
