@@ -1,7 +1,17 @@
 # Demos and benchmarks.
+find_package(Boost 1.74 REQUIRED COMPONENTS program_options)
+find_package(nlohmann_json 3 REQUIRED)
+
+# The batch solver as a command-line tool (CSV in, CSV out).
+add_executable(solve_edges solve_edges.cpp)
+target_link_libraries(solve_edges PRIVATE gputrajopt Boost::program_options gto_warnings)
+
+# Runtime of the collocation solver per backend (the seed's figures 1-3), JSON output.
+add_executable(bench_trajopt bench_trajopt.cpp)
+target_link_libraries(bench_trajopt PRIVATE gputrajopt Boost::program_options nlohmann_json::nlohmann_json
+                      gto_warnings)
+
 if(GTO_HAVE_CUDA)
-  find_package(Boost 1.74 REQUIRED COMPONENTS program_options)
-  find_package(nlohmann_json 3 REQUIRED)
   # The seed's matrix-reduction benchmark: ordered product of n 3x3 float matrices.
   add_executable(bench_matreduce bench_matreduce.cpp)
   target_link_libraries(bench_matreduce PRIVATE gputrajopt::cuda Boost::program_options

@@ -1,5 +1,5 @@
 # The CPU library: everything that does not need nvcc. Headers under include/gto are part of it.
-add_library(gputrajopt version.cpp)
+add_library(gputrajopt version.cpp dubins_edge.cpp cpu_backends.cpp)
 add_library(gputrajopt::gputrajopt ALIAS gputrajopt)
 target_include_directories(gputrajopt PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
@@ -7,7 +7,8 @@ target_include_directories(gputrajopt PUBLIC
 target_compile_features(gputrajopt PUBLIC cxx_std_17)
 target_compile_definitions(gputrajopt PRIVATE GTO_VERSION_STRING="${PROJECT_VERSION}"
                                               GTO_WITH_CUDA=$<BOOL:${GTO_HAVE_CUDA}>)
-target_link_libraries(gputrajopt PRIVATE $<BUILD_INTERFACE:gto_warnings>)
+find_package(Threads REQUIRED)
+target_link_libraries(gputrajopt PUBLIC Threads::Threads PRIVATE $<BUILD_INTERFACE:gto_warnings>)
 set_target_properties(gputrajopt PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
 install(TARGETS gputrajopt EXPORT gputrajoptTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}

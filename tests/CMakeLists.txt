@@ -14,7 +14,9 @@ endif()
 
 add_subdirectory(linalg)
 add_subdirectory(models)
+add_subdirectory(colloc)
 add_subdirectory(bench)
+add_subdirectory(demos)
 add_subdirectory(compile_fail)
 if(GTO_HAVE_CUDA)
   add_subdirectory(resources)  # after every addition to gto_tests' sources

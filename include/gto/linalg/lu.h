@@ -27,6 +27,9 @@ class Lu {
   /// Default relative pivot tolerance: N machine epsilons.
   static constexpr T kDefaultRelTol = T(N) * Epsilon<T>::value;
 
+  /// Not factored: status() is kSingular until a factored Lu is assigned (arrays of them).
+  GTO_HD_INLINE Lu() : swapParity_(false), pivotRatio_(T(0)), status_(FactorStatus::kSingular) {}
+
   /// Factors a; reports kSingular when a pivot is below relTol times the largest |a_ij|.
   GTO_HD explicit Lu(const Matrix<T, N, N>& a, T relTol = kDefaultRelTol) : lu_(a) {
     // The pivot tolerance's scale, and a sum that is inf or NaN iff some entry is: a NaN

@@ -1,0 +1,241 @@
+/// @file
+/// bench_trajopt: time of the batched Dubins collocation solver per backend, after the
+/// seed's three figures: (1) one pair, runtime vs N; (2) ten pairs, average runtime vs N;
+/// (3) N = 200, runtime vs batch size. Also edges/s, Newton iterations per start, and the
+/// share of edges that converged. Wall-clock times of whole batch solves (steady clock),
+/// after one warm-up solve per configuration; medians over --reps repetitions.
+/// Pairs are seeded random (separation 0.5..20 rho, uniform headings), the same for every
+/// backend. Exit status: 0 ok, 2 bad usage.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <fstream>
+#include <iostream>
+#include <random>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <boost/program_options.hpp>
+#include <nlohmann/json.hpp>
+
+#include "backend_factory.h"
+#include "gto/colloc/backend.h"
+
+namespace {
+
+namespace po = boost::program_options;
+using Clock = std::chrono::steady_clock;
+
+struct UsageError {
+  std::string message;
+};
+
+std::vector<int> parseList(const std::string& s, const char* what, int lo, int hi) {
+  std::vector<int> out;
+  std::stringstream in(s);
+  std::string tok;
+  while (std::getline(in, tok, ',')) {
+    char* end = nullptr;
+    const long v = std::strtol(tok.c_str(), &end, 10);
+    if (tok.empty() || *end != '\0' || v < lo || v > hi)
+      throw UsageError{std::string("bad ") + what + " '" + tok + "': expected integers in " + std::to_string(lo) +
+                       ".." + std::to_string(hi)};
+    out.push_back(static_cast<int>(v));
+  }
+  if (out.empty()) throw UsageError{std::string("empty ") + what + " list"};
+  return out;
+}
+
+std::vector<std::string> parseNames(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream in(s);
+  std::string tok;
+  while (std::getline(in, tok, ',')) out.push_back(tok);
+  return out;
+}
+
+std::vector<gto::EdgeQuery> randomPairs(std::size_t count, unsigned seed, double rho) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  std::vector<gto::EdgeQuery> qs(count);
+  for (auto& q : qs) {
+    const double r = rho * (0.5 + 19.5 * U(rng)), a = 2 * M_PI * U(rng);
+    q.start = {100 * U(rng), 100 * U(rng), 2 * M_PI * U(rng) - M_PI};
+    q.goal = {q.start[0] + r * std::cos(a), q.start[1] + r * std::sin(a), 2 * M_PI * U(rng) - M_PI};
+  }
+  return qs;
+}
+
+std::string cpuModel() {
+  std::ifstream in("/proc/cpuinfo");
+  std::string line;
+  while (std::getline(in, line))
+    if (line.rfind("model name", 0) == 0) return line.substr(line.find(':') + 2);
+  return "unknown";
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+/// One measured configuration.
+struct Row {
+  std::string figure, backend;
+  int intervals = 0;
+  std::size_t batch = 0;
+  double medianSeconds = 0, minSeconds = 0, maxSeconds = 0;
+  double itersPerStart = 0, convergedShare = 0;
+};
+
+Row measure(gto::SteerBackend& be, const std::vector<gto::EdgeQuery>& qs, const std::vector<gto::DubinsCar>& cars,
+            gto::SolveOptions opt, int reps, const std::string& figure) {
+  Row row;
+  row.figure = figure;
+  row.backend = be.name();
+  row.intervals = opt.intervals;
+  row.batch = qs.size();
+  be.solve(qs, cars, opt);  // warm-up: pools, allocations, caches
+  std::vector<double> t;
+  std::vector<gto::EdgeResult> res;
+  for (int r = 0; r < reps; ++r) {
+    const auto t0 = Clock::now();
+    res = be.solve(qs, cars, opt);
+    t.push_back(std::chrono::duration<double>(Clock::now() - t0).count());
+  }
+  row.medianSeconds = median(t);
+  row.minSeconds = *std::min_element(t.begin(), t.end());
+  row.maxSeconds = *std::max_element(t.begin(), t.end());
+  long iters = 0, starts = 0, conv = 0;
+  for (const auto& e : res) {
+    iters += e.totalIterations;
+    starts += opt.starts;
+    conv += e.status == gto::EdgeStatus::kConverged;
+  }
+  row.itersPerStart = starts ? double(iters) / double(starts) : 0.0;
+  row.convergedShare = res.empty() ? 0.0 : double(conv) / double(res.size());
+  return row;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) try {
+  std::string ns = "8,16,32,64,128,256,512,1024", batches = "1,10,100,1000", backends = "serial,parallel";
+  std::string json, label, precision = "double";
+  int reps = 5, starts = gto::kMaxStarts, batchN = 200, pairsFig2 = 10;
+  unsigned seed = 1, threads = 0;
+  po::options_description desc(
+      "bench_trajopt: runtime of the batched Dubins collocation solver per backend (the seed's figures 1-3).\n"
+      "Options");
+  desc.add_options()
+      ("help,h", "print this help and exit")
+      ("backends", po::value(&backends)->default_value(backends),
+       ("comma-separated backends (this build: " + gto::demo::availableBackends() + ")").c_str())
+      ("intervals", po::value(&ns)->default_value(ns), "N values of figures 1 and 2")
+      ("batch-sizes", po::value(&batches)->default_value(batches), "batch sizes of figure 3")
+      ("batch-intervals", po::value(&batchN)->default_value(batchN), "N of figure 3")
+      ("pairs", po::value(&pairsFig2)->default_value(pairsFig2), "pairs of figure 2")
+      ("starts,k", po::value(&starts)->default_value(starts), "initial guesses per edge")
+      ("precision", po::value(&precision)->default_value(precision), "double | float")
+      ("reps", po::value(&reps)->default_value(reps), "timed repetitions per configuration (median reported)")
+      ("seed", po::value(&seed)->default_value(seed), "seed of the random pairs")
+      ("threads", po::value(&threads)->default_value(0), "threads of the parallel backend (0: all cores)")
+      ("json", po::value(&json), "write results to this JSON file")
+      ("label", po::value(&label), "free text stored in the JSON (e.g. the commit)");
+  po::variables_map vm;
+  try {
+    po::store(po::parse_command_line(argc, argv, desc), vm);
+    po::notify(vm);
+  } catch (const po::error& e) {
+    std::cerr << "bench_trajopt: " << e.what() << "\n(see --help)\n";
+    return 2;
+  }
+  if (vm.count("help")) {
+    std::cout << desc << "\n";
+    return 0;
+  }
+  try {
+    const auto nList = parseList(ns, "interval count", 2, gto::kMaxIntervals);
+    const auto bList = parseList(batches, "batch size", 1, 100000000);
+    if (reps < 1) throw UsageError{"--reps must be at least 1"};
+    if (pairsFig2 < 1) throw UsageError{"--pairs must be at least 1"};
+    if (precision != "double" && precision != "float") throw UsageError{"--precision must be double or float"};
+    gto::SolveOptions opt;
+    opt.starts = starts;
+    opt.intervals = batchN;
+    opt.precision = precision == "float" ? gto::Precision::kFloat : gto::Precision::kDouble;
+    try {
+      gto::validateSolveOptions(opt);
+    } catch (const std::invalid_argument& e) {
+      throw UsageError{e.what()};
+    }
+    std::vector<std::unique_ptr<gto::SteerBackend>> bes;
+    for (const auto& name : parseNames(backends)) {
+      try {
+        bes.push_back(gto::demo::makeBackend(name, threads));
+      } catch (const std::invalid_argument& e) {
+        throw UsageError{e.what()};
+      }
+    }
+    const std::vector<gto::DubinsCar> cars{{1.0, 1.0}};
+    const int maxBatch = *std::max_element(bList.begin(), bList.end());
+    const auto pool = randomPairs(std::max(maxBatch, pairsFig2), seed, 1.0);
+    std::vector<Row> rows;
+    std::printf("%-8s %-9s %6s %8s %12s %12s %10s %8s %6s\n", "figure", "backend", "N", "batch", "median[s]",
+                "per edge[ms]", "edges/s", "it/start", "conv");
+    auto report = [&](const Row& r) {
+      std::printf("%-8s %-9s %6d %8zu %12.6f %12.4f %10.1f %8.1f %6.3f\n", r.figure.c_str(), r.backend.c_str(),
+                  r.intervals, r.batch, r.medianSeconds, 1e3 * r.medianSeconds / double(r.batch),
+                  double(r.batch) / r.medianSeconds, r.itersPerStart, r.convergedShare);
+      std::fflush(stdout);
+      rows.push_back(r);
+    };
+    for (auto& be : bes) {
+      for (int n : nList) {
+        opt.intervals = n;
+        report(measure(*be, {pool.begin(), pool.begin() + 1}, cars, opt, reps, "1"));
+        report(measure(*be, {pool.begin(), pool.begin() + pairsFig2}, cars, opt, reps, "2"));
+      }
+      opt.intervals = batchN;
+      for (int b : bList) report(measure(*be, {pool.begin(), pool.begin() + b}, cars, opt, reps, "3"));
+    }
+    if (!json.empty()) {
+      nlohmann::json j;
+      const std::time_t now = std::time(nullptr);
+      char date[32];
+      std::strftime(date, sizeof date, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
+      j["date"] = date;
+      j["label"] = label;
+      j["cpu"] = cpuModel();
+      j["hardware_threads"] = std::thread::hardware_concurrency();
+      j["starts"] = starts;
+      j["precision"] = precision;
+      j["reps"] = reps;
+      j["seed"] = seed;
+      for (const auto& r : rows)
+        j["rows"].push_back({{"figure", r.figure}, {"backend", r.backend}, {"intervals", r.intervals},
+                             {"batch", r.batch}, {"median_s", r.medianSeconds}, {"min_s", r.minSeconds},
+                             {"max_s", r.maxSeconds}, {"per_edge_ms", 1e3 * r.medianSeconds / double(r.batch)},
+                             {"edges_per_s", double(r.batch) / r.medianSeconds},
+                             {"iterations_per_start", r.itersPerStart}, {"converged_share", r.convergedShare}});
+      std::ofstream out(json);
+      out << j.dump(2) << "\n";
+      if (!out) {
+        std::cerr << "bench_trajopt: cannot write " << json << "\n";
+        return 1;
+      }
+    }
+    return 0;
+  } catch (const UsageError& e) {
+    std::cerr << "bench_trajopt: " << e.message << "\n(see --help)\n";
+    return 2;
+  }
+} catch (const std::exception& e) {
+  std::cerr << "bench_trajopt: error: " << e.what() << "\n";
+  return 1;
+}

@@ -1,0 +1,52 @@
+/// @file
+/// Solving one Dubins edge: validation, normalization, multi-start and the conversion of
+/// the best start back to physical units. The backends call this per edge.
+#pragma once
+
+#include <functional>
+#include <string>
+
+#include "gto/colloc/dubins_solver.h"
+#include "gto/colloc/edge.h"
+#include "gto/span.h"
+
+namespace gto {
+
+/// Empty if the query can be solved with cars; otherwise why not (for kBadInput).
+std::string checkEdgeQuery(const EdgeQuery& q, Span<const DubinsCar> cars);
+
+/// Number of starts solve functions try for q: 1 with a user guess, else K (+1 with the
+/// Dubins warm start).
+int edgeStartCount(const EdgeQuery& q, const SolveOptions& opt);
+
+/// Builds start s (0 .. edgeStartCount - 1) of a checked query: the normalized NLP and its
+/// primal initial point (knots and h), exactly as the solve functions do.
+template <typename T>
+void buildEdgeStart(const EdgeQuery& q, const DubinsCar& car, const SolveOptions& opt, int s, DubinsNlp<T>* nlp,
+                    DubinsPoint<T>* x);
+
+extern template void buildEdgeStart<double>(const EdgeQuery&, const DubinsCar&, const SolveOptions&, int,
+                                            DubinsNlp<double>*, DubinsPoint<double>*);
+extern template void buildEdgeStart<float>(const EdgeQuery&, const DubinsCar&, const SolveOptions&, int,
+                                           DubinsNlp<float>*, DubinsPoint<float>*);
+
+/// A solver of one start (another NLP solver, e.g. Ipopt): solves nlp from the primal
+/// point in x and leaves its final point there.
+using StartSolver = std::function<DubinsSolveReport(const DubinsNlp<double>&, DubinsPoint<double>&)>;
+
+/// solveDubinsEdge with another start solver (double precision): same starts, same
+/// selection of the best, same results format.
+EdgeResult solveDubinsEdgeWith(const EdgeQuery& q, Span<const DubinsCar> cars, const SolveOptions& opt,
+                               const StartSolver& solveStart);
+
+/// Solves one edge on the calling thread with solver's workspace (options as validated).
+template <typename T>
+EdgeResult solveDubinsEdge(const EdgeQuery& q, Span<const DubinsCar> cars, const SolveOptions& opt,
+                           DubinsIpSolver<T>& solver);
+
+extern template EdgeResult solveDubinsEdge<double>(const EdgeQuery&, Span<const DubinsCar>,
+                                                   const SolveOptions&, DubinsIpSolver<double>&);
+extern template EdgeResult solveDubinsEdge<float>(const EdgeQuery&, Span<const DubinsCar>,
+                                                  const SolveOptions&, DubinsIpSolver<float>&);
+
+}  // namespace gto

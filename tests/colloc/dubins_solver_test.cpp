@@ -1,0 +1,379 @@
+// The collocation solver end to end: optimality against the analytic Dubins length (ours
+// and OMPL's), dynamic feasibility by dense RK4 simulation of the returned controls,
+// serial == parallel bit for bit, units, options, and bad input inside a batch.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <limits>
+#include <optional>
+#include <random>
+#include <stdexcept>
+#include <vector>
+
+#include "gto/colloc/backend.h"
+#include "gto/models/dubins_path.h"
+#include "colloc/test_pairs.h"
+#include "models/ompl_reference.h"
+
+namespace {
+
+using gto::EdgeQuery;
+using gto::EdgeResult;
+using gto::EdgeStatus;
+
+using gto::test::dubinsLength;
+using gto::test::randomPairs;
+
+/// Classic RK4 of (v cos th, v sin th, u(t)) with u linear between knots, `sub` steps
+/// per interval; returns the end state. Independent of the collocation splines.
+std::array<double, 3> simulate(const gto::Trajectory& tr, int sub) {
+  std::array<double, 3> s = tr.states[0];
+  const double v = tr.speed;
+  auto f = [&](const std::array<double, 3>& q, double u) {
+    return std::array<double, 3>{v * std::cos(q[2]), v * std::sin(q[2]), u};
+  };
+  for (int i = 0; i + 1 < static_cast<int>(tr.times.size()); ++i) {
+    const double h = (tr.times[i + 1] - tr.times[i]) / sub;
+    for (int k = 0; k < sub; ++k) {
+      const double t = tr.times[i] + k * h;
+      auto u = [&](double tt) {
+        const double a = (tt - tr.times[i]) / (tr.times[i + 1] - tr.times[i]);
+        return (1 - a) * tr.controls[i] + a * tr.controls[i + 1];
+      };
+      const auto k1 = f(s, u(t));
+      std::array<double, 3> q;
+      for (int j = 0; j < 3; ++j) q[j] = s[j] + 0.5 * h * k1[j];
+      const auto k2 = f(q, u(t + 0.5 * h));
+      for (int j = 0; j < 3; ++j) q[j] = s[j] + 0.5 * h * k2[j];
+      const auto k3 = f(q, u(t + 0.5 * h));
+      for (int j = 0; j < 3; ++j) q[j] = s[j] + h * k3[j];
+      const auto k4 = f(q, u(t + h));
+      for (int j = 0; j < 3; ++j) s[j] += h / 6 * (k1[j] + 2 * k2[j] + 2 * k3[j] + k4[j]);
+    }
+  }
+  return s;
+}
+
+/// Results of the 1,000-pair optimality batch, solved once for the tests that read it.
+class DubinsOptimality : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    queries_ = new std::vector<EdgeQuery>(randomPairs(1000, 20261213u, 1.0));
+    gto::SolveOptions opt;
+    opt.intervals = 64;
+    gto::CpuParallelBackend backend;
+    const std::vector<gto::DubinsCar> cars{{1.0, 1.0}};
+    results_ = new std::vector<EdgeResult>(backend.solve(*queries_, cars, opt));
+  }
+  static void TearDownTestSuite() {
+    delete queries_;
+    delete results_;
+  }
+  static std::vector<EdgeQuery>* queries_;
+  static std::vector<EdgeResult>* results_;
+};
+std::vector<EdgeQuery>* DubinsOptimality::queries_ = nullptr;
+std::vector<EdgeResult>* DubinsOptimality::results_ = nullptr;
+
+/// Checks the gap distribution against a reference length per pair (nullopt: skipped).
+void checkGaps(const std::vector<EdgeResult>& res, const std::vector<std::optional<double>>& ref,
+               const char* what) {
+  std::vector<double> gaps;
+  int within1 = 0, total = 0;
+  int hist[5] = {0, 0, 0, 0, 0};  // < 0.01 %, < 0.1 %, < 1 %, < 10 %, >= 10 %
+  for (std::size_t i = 0; i < res.size(); ++i) {
+    if (!ref[i]) continue;
+    ++total;
+    if (res[i].status != EdgeStatus::kConverged) {
+      ++hist[4];
+      continue;
+    }
+    const double g = (res[i].cost - *ref[i]) / *ref[i];
+    gaps.push_back(g);
+    within1 += g <= 0.01;
+    const double ag = std::abs(g);
+    hist[ag < 1e-4 ? 0 : ag < 1e-3 ? 1 : ag < 1e-2 ? 2 : ag < 1e-1 ? 3 : 4]++;
+  }
+  ASSERT_FALSE(gaps.empty());
+  std::sort(gaps.begin(), gaps.end());
+  const double median = gaps[gaps.size() / 2];
+  std::printf("[%s] %d pairs: within 1%%: %d (%.2f%%), median gap %.5f%%, min %.5f%%, max %.3f%%\n"
+              "  |gap| < 0.01%%: %d, < 0.1%%: %d, < 1%%: %d, < 10%%: %d, >= 10%% or not converged: %d\n",
+              what, total, within1, 100.0 * within1 / total, 100 * median, 100 * gaps.front(), 100 * gaps.back(),
+              hist[0], hist[1], hist[2], hist[3], hist[4]);
+  EXPECT_GE(within1, 0.995 * total) << what;
+  EXPECT_LE(median, 0.0005) << what;
+  EXPECT_GE(gaps.front(), -0.001) << what << ": below the analytic optimum, so the dynamics are not met";
+}
+
+TEST_F(DubinsOptimality, WithinOnePercentOfOurAnalyticDubins) {
+  std::vector<std::optional<double>> ref;
+  for (const auto& q : *queries_) ref.push_back(dubinsLength(q, 1.0));
+  checkGaps(*results_, ref, "ours");
+}
+
+TEST_F(DubinsOptimality, WithinOnePercentOfOmplDubinsWhereOmplAnswers) {
+  std::vector<gto::test::PosePair> pairs;
+  for (const auto& q : *queries_) pairs.push_back({q.start, q.goal});
+  const auto ref = gto::test::omplDubinsDistances(pairs, 1.0);
+  const auto answered = std::count_if(ref.begin(), ref.end(), [](const auto& r) { return r.has_value(); });
+  std::printf("OMPL answered %ld of %zu pairs\n", static_cast<long>(answered), ref.size());
+  ASSERT_GT(answered, 500);
+  checkGaps(*results_, ref, "OMPL");
+}
+
+TEST_F(DubinsOptimality, ReturnedControlsReachTheGoalUnderRk4) {
+  int checked = 0;
+  double worst = 0, worstHeading = 0, worstViolation = 0;
+  for (std::size_t i = 0; i < results_->size(); ++i) {
+    const EdgeResult& r = (*results_)[i];
+    if (r.status != EdgeStatus::kConverged) continue;
+    ++checked;
+    const auto end = simulate(r.trajectory, 10);
+    const auto& g = (*queries_)[i].goal;
+    const double miss = std::hypot(end[0] - g[0], end[1] - g[1]) / r.cost;
+    const double headingMiss = std::abs(std::remainder(end[2] - g[2], 2 * M_PI));
+    worst = std::max(worst, miss);
+    worstHeading = std::max(worstHeading, headingMiss);
+    worstViolation = std::max(worstViolation, r.maxBoundViolation);
+    EXPECT_LE(miss, 1e-3) << "pair " << i;
+    EXPECT_LE(headingMiss, 1e-3) << "pair " << i;
+    EXPECT_LE(r.maxBoundViolation, 1e-6) << "pair " << i;
+    for (double u : r.trajectory.controls) EXPECT_LE(std::abs(u), 1.0 + 1e-6);
+  }
+  std::printf("RK4 (10 steps per interval): %d edges, worst end miss %.2e x length, heading %.2e rad, "
+              "bound violation %.1e\n", checked, worst, worstHeading, worstViolation);
+  EXPECT_GT(checked, 990);
+}
+
+TEST_F(DubinsOptimality, EveryEdgeConvergedWithSmallDefects) {
+  int converged = 0;
+  for (const auto& r : *results_) {
+    converged += r.status == EdgeStatus::kConverged;
+    if (r.status == EdgeStatus::kConverged) {
+      EXPECT_LE(r.maxDefect, 1e-8);
+    }
+  }
+  EXPECT_EQ(converged, static_cast<int>(results_->size()));
+}
+
+TEST(DubinsSolver, ParallelIsBitIdenticalToSerial) {
+  const auto qs = randomPairs(48, 77u, 2.0);
+  const std::vector<gto::DubinsCar> cars{{3.0, 2.0}};
+  gto::SolveOptions opt;
+  opt.intervals = 24;
+  gto::CpuSerialBackend serial;
+  gto::CpuParallelBackend parallel(3);
+  const auto a = serial.solve(qs, cars, opt);
+  const auto b = parallel.solve(qs, cars, opt);
+  const auto c = parallel.solve(qs, cars, opt);  // the pool is reused
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    for (const auto* r : {&b[i], &c[i]}) {
+      EXPECT_EQ(a[i].status, r->status);
+      EXPECT_EQ(std::memcmp(&a[i].cost, &r->cost, sizeof(double)), 0) << i;
+      EXPECT_EQ(std::memcmp(&a[i].tf, &r->tf, sizeof(double)), 0) << i;
+      EXPECT_EQ(a[i].iterations, r->iterations);
+      EXPECT_EQ(a[i].totalIterations, r->totalIterations);
+      ASSERT_EQ(a[i].trajectory.states.size(), r->trajectory.states.size());
+      EXPECT_EQ(std::memcmp(a[i].trajectory.states.data(), r->trajectory.states.data(),
+                            a[i].trajectory.states.size() * sizeof(a[i].trajectory.states[0])),
+                0);
+      EXPECT_EQ(a[i].trajectory.controls, r->trajectory.controls);
+    }
+  }
+}
+
+TEST(DubinsSolver, PhysicalUnits) {
+  // rho = 5 m, v = 2 m/s: cost is the length at rho = 5, t_f = cost / v, |u| <= v / rho.
+  const double rho = 5.0, v = 2.0;
+  const auto qs = randomPairs(40, 3u, rho);
+  const std::vector<gto::DubinsCar> cars{{v, rho}};
+  gto::SolveOptions opt;
+  opt.intervals = 48;
+  gto::CpuParallelBackend backend;
+  const auto res = backend.solve(qs, cars, opt);
+  for (std::size_t i = 0; i < qs.size(); ++i) {
+    ASSERT_EQ(res[i].status, EdgeStatus::kConverged) << i;
+    const double ref = dubinsLength(qs[i], rho);
+    EXPECT_GE(res[i].cost, ref * (1 - 1e-3));
+    EXPECT_NEAR(res[i].tf, res[i].cost / v, 1e-9 * res[i].cost);
+    for (double u : res[i].trajectory.controls) EXPECT_LE(std::abs(u), v / rho * (1 + 1e-9));
+    EXPECT_NEAR(res[i].trajectory.times.back(), res[i].tf, 1e-9 * res[i].tf);
+    const auto end = simulate(res[i].trajectory, 10);
+    EXPECT_LE(std::hypot(end[0] - qs[i].goal[0], end[1] - qs[i].goal[1]), 1e-3 * res[i].cost);
+  }
+}
+
+TEST(DubinsSolver, SplinesInterpolateKnotsAndMeetTheDynamicsAtMidpoints) {
+  const auto qs = randomPairs(10, 11u, 1.0);
+  const std::vector<gto::DubinsCar> cars{{1.5, 1.0}};
+  gto::SolveOptions opt;
+  opt.intervals = 20;
+  const auto res = gto::CpuSerialBackend().solve(qs, cars, opt);
+  for (const auto& r : res) {
+    ASSERT_EQ(r.status, EdgeStatus::kConverged);
+    const auto& tr = r.trajectory;
+    for (int k = 0; k <= tr.intervals(); ++k) {
+      const auto s = tr.stateAt(tr.times[k]);
+      for (int j = 0; j < 3; ++j) EXPECT_NEAR(s[j], tr.states[k][j], 1e-9);
+    }
+    for (int k = 0; k < tr.intervals(); ++k) {
+      const double tm = 0.5 * (tr.times[k] + tr.times[k + 1]), e = 1e-6;
+      const auto a = tr.stateAt(tm - e), b = tr.stateAt(tm + e), m = tr.stateAt(tm);
+      EXPECT_NEAR((b[0] - a[0]) / (2 * e), tr.speed * std::cos(m[2]), 1e-6);
+      EXPECT_NEAR((b[1] - a[1]) / (2 * e), tr.speed * std::sin(m[2]), 1e-6);
+      EXPECT_NEAR((b[2] - a[2]) / (2 * e), tr.controlAt(tm), 1e-6);
+    }
+  }
+}
+
+TEST(DubinsSolver, BadInputGetsAStatusAndLeavesTheBatchAlone) {
+  const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
+  auto good = randomPairs(4, 21u, 1.0);
+  std::vector<EdgeQuery> batch;
+  batch.push_back(good[0]);
+  EdgeQuery q = good[1];
+  q.start[0] = nan;
+  batch.push_back(q);  // 1: NaN start
+  batch.push_back(good[1]);
+  q = good[2];
+  q.goal[2] = inf;
+  batch.push_back(q);  // 3: inf goal
+  q = good[2];
+  q.goal = q.start;
+  batch.push_back(q);  // 4: start == goal
+  q = good[3];
+  q.car = 1;
+  batch.push_back(q);  // 5: rho <= 0
+  q.car = 2;
+  batch.push_back(q);  // 6: v <= 0
+  q.car = 7;
+  batch.push_back(q);  // 7: no such car
+  batch.push_back(good[2]);
+  batch.push_back(good[3]);
+  const std::vector<gto::DubinsCar> cars{{1.0, 1.0}, {1.0, 0.0}, {-1.0, 1.0}};
+  gto::SolveOptions opt;
+  opt.intervals = 16;
+  const auto res = gto::CpuParallelBackend(2).solve(batch, cars, opt);
+  const std::vector<int> bad{1, 3, 4, 5, 6, 7};
+  for (int i : bad) {
+    EXPECT_EQ(res[i].status, EdgeStatus::kBadInput) << i;
+    EXPECT_FALSE(res[i].message.empty()) << i;
+  }
+  // The good edges are exactly what they are alone.
+  const std::vector<EdgeQuery> alone{good[0], good[1], good[2], good[3]};
+  const auto ref = gto::CpuSerialBackend().solve(alone, cars, opt);
+  const std::vector<std::pair<int, int>> same{{0, 0}, {2, 1}, {8, 2}, {9, 3}};
+  for (auto [i, j] : same) {
+    EXPECT_EQ(res[i].status, EdgeStatus::kConverged);
+    EXPECT_EQ(res[i].cost, ref[j].cost);
+    EXPECT_EQ(res[i].trajectory.controls, ref[j].trajectory.controls);
+  }
+}
+
+TEST(DubinsSolver, BatchLevelErrorsThrowAndEmptyBatchIsEmpty) {
+  const auto qs = randomPairs(2, 1u, 1.0);
+  const std::vector<gto::DubinsCar> cars{{1.0, 1.0}};
+  gto::CpuSerialBackend be;
+  gto::SolveOptions opt;
+  for (int n : {-3, 0, 1, gto::kMaxIntervals + 1}) {
+    opt.intervals = n;
+    EXPECT_THROW(be.solve(qs, cars, opt), std::invalid_argument) << n;
+  }
+  opt = gto::SolveOptions();
+  opt.starts = 0;
+  EXPECT_THROW(be.solve(qs, cars, opt), std::invalid_argument);
+  opt.starts = gto::kMaxStarts + 1;
+  EXPECT_THROW(be.solve(qs, cars, opt), std::invalid_argument);
+  opt = gto::SolveOptions();
+  opt.tol = -1;
+  EXPECT_THROW(be.solve(qs, cars, opt), std::invalid_argument);
+  opt = gto::SolveOptions();
+  EXPECT_THROW(be.solve(qs, std::vector<gto::DubinsCar>{}, opt), std::invalid_argument);
+  EXPECT_TRUE(be.solve(std::vector<EdgeQuery>{}, cars, opt).empty());
+  EXPECT_TRUE(gto::CpuParallelBackend(2).solve(std::vector<EdgeQuery>{}, cars, opt).empty());
+}
+
+TEST(DubinsSolver, IntervalCountExtremes) {
+  const auto qs = randomPairs(3, 8u, 1.0);
+  const std::vector<gto::DubinsCar> cars{{1.0, 1.0}};
+  gto::SolveOptions opt;
+  for (int n : {2, 3, 1024}) {
+    opt.intervals = n;
+    const auto res = gto::CpuSerialBackend().solve(qs, cars, opt);
+    for (std::size_t i = 0; i < qs.size(); ++i) {
+      EXPECT_NE(res[i].status, EdgeStatus::kBadInput);
+      if (n == 1024) {
+        ASSERT_EQ(res[i].status, EdgeStatus::kConverged);
+        EXPECT_NEAR(res[i].cost, dubinsLength(qs[i], 1.0), 1e-3 * res[i].cost);
+      }
+    }
+  }
+}
+
+TEST(DubinsSolver, FloatPrecisionTracksDouble) {
+  const auto qs = randomPairs(100, 12u, 1.0);
+  const std::vector<gto::DubinsCar> cars{{1.0, 1.0}};
+  gto::SolveOptions opt;
+  opt.intervals = 64;
+  opt.precision = gto::Precision::kFloat;
+  const auto res = gto::CpuParallelBackend().solve(qs, cars, opt);
+  int within = 0, converged = 0;
+  double worstMiss = 0;
+  std::vector<double> gaps;
+  for (std::size_t i = 0; i < qs.size(); ++i) {
+    if (res[i].status != EdgeStatus::kConverged) continue;
+    ++converged;
+    const double ref = dubinsLength(qs[i], 1.0);
+    gaps.push_back((res[i].cost - ref) / ref);
+    within += std::abs(res[i].cost - ref) <= 0.01 * ref;
+    EXPECT_GE(res[i].cost, ref * (1 - 1e-3)) << i;
+    const auto end = simulate(res[i].trajectory, 10);
+    const double miss = std::hypot(end[0] - qs[i].goal[0], end[1] - qs[i].goal[1]) / res[i].cost;
+    worstMiss = std::max(worstMiss, miss);
+    EXPECT_LE(miss, 1e-3) << i;
+  }
+  std::sort(gaps.begin(), gaps.end());
+  std::printf("float: %d/100 converged, %d within 1%% of the analytic length, median gap %.4f%%, "
+              "worst RK4 end miss %.2e x length\n", converged, within, gaps.empty() ? 0.0 : 100 * gaps[gaps.size() / 2], worstMiss);
+  EXPECT_GE(converged, 98);
+  EXPECT_GE(within, 98);
+}
+
+TEST(DubinsSolver, ChordCostWarmStartAndUserGuess) {
+  const auto qs = randomPairs(20, 13u, 1.0);
+  const std::vector<gto::DubinsCar> cars{{1.0, 1.0}};
+  gto::SolveOptions opt;
+  opt.intervals = 32;
+  gto::CpuSerialBackend be;
+  const auto base = be.solve(qs, cars, opt);
+  opt.cost = gto::CostKind::kChordLength;
+  const auto chord = be.solve(qs, cars, opt);
+  opt.cost = gto::CostKind::kPathLength;
+  opt.dubinsWarmStart = true;
+  const auto warm = be.solve(qs, cars, opt);
+  opt.dubinsWarmStart = false;
+  for (std::size_t i = 0; i < qs.size(); ++i) {
+    ASSERT_EQ(base[i].status, EdgeStatus::kConverged);
+    ASSERT_EQ(chord[i].status, EdgeStatus::kConverged) << i;
+    // Chords are shorter than the arcs they span, but only just at N = 32.
+    EXPECT_LE(chord[i].cost, chord[i].tf + 1e-9);
+    EXPECT_GE(chord[i].cost, 0.97 * dubinsLength(qs[i], 1.0));
+    ASSERT_EQ(warm[i].status, EdgeStatus::kConverged);
+    EXPECT_LE(warm[i].cost, base[i].cost + 1e-9);
+    // A converged trajectory as the user's guess: the same optimum, quickly.
+    EdgeQuery q = qs[i];
+    q.guess = &base[i].trajectory;
+    const auto again = be.solve(std::vector<EdgeQuery>{q}, cars, opt);
+    // (An interior point restarts from the central path, so it saves starts, not iterations.)
+    ASSERT_EQ(again[0].status, EdgeStatus::kConverged);
+    EXPECT_NEAR(again[0].cost, base[i].cost, 1e-7 * base[i].cost);
+    EXPECT_EQ(again[0].totalIterations, again[0].iterations);  // one start only
+  }
+}
+
+}  // namespace
