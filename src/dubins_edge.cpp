@@ -72,6 +72,21 @@ void validateSolveOptions(const SolveOptions& opt) {
   if (opt.starts < 1 || opt.starts > kMaxStarts)
     throw std::invalid_argument("SolveOptions::starts = " + std::to_string(opt.starts) + ": must be in 1.." +
                                 std::to_string(kMaxStarts));
+  if (!opt.intervalFractions.empty()) {
+    if (static_cast<int>(opt.intervalFractions.size()) != opt.intervals)
+      throw std::invalid_argument("SolveOptions::intervalFractions has " +
+                                  std::to_string(opt.intervalFractions.size()) + " entries for " +
+                                  std::to_string(opt.intervals) + " intervals");
+    double sum = 0, lo = 0, hi = 0;
+    for (double f : opt.intervalFractions) {
+      if (!(f > 0) || !std::isfinite(f))
+        throw std::invalid_argument("SolveOptions::intervalFractions must be positive and finite");
+      lo = sum == 0 ? f : std::min(lo, f);
+      hi = std::max(hi, f);
+      sum += f;
+    }
+    if (hi / lo > 1e6) throw std::invalid_argument("SolveOptions::intervalFractions range exceeds 1e6");
+  }
   if (opt.maxIterations < 1)
     throw std::invalid_argument("SolveOptions::maxIterations must be at least 1");
   for (double t : {opt.tol, opt.primalTol, opt.dualTol, opt.complTol})
@@ -134,14 +149,14 @@ Normalized normalize(const EdgeQuery& q, const DubinsCar& car) {
 
 /// Knots of the analytic Dubins path, sampled at equal arclength.
 template <typename T>
-void dubinsWarmStart(const Normalized& p, int n, Vector<T, 4>* w, T* h) {
+void dubinsWarmStart(const Normalized& p, int n, const std::vector<T>& frac, Vector<T, 4>* w, T* h) {
   const Vector<T, 3> a(T(0), T(0), T(p.th0));
   const Vector<T, 3> b(T(p.gx), T(p.gy), T(p.thg));
   const DubinsPath<T> path = dubinsShortestPath(a, b, T(1));
   const T len = std::max(path.length(), T(1e-3));
   T acc = T(0);
   for (int i = 0; i <= n; ++i) {
-    const T s = len * T(i) / T(n);
+    const T s = len * frac[i];
     const Vector<T, 3> q = dubinsPoseAt(path, a, s);
     // Segment containing s decides the turn rate at the knot.
     int seg = 2;
@@ -160,10 +175,10 @@ void dubinsWarmStart(const Normalized& p, int n, Vector<T, 4>* w, T* h) {
 
 /// A user's trajectory resampled at n + 1 equal times, in normalized units.
 template <typename T>
-void userGuess(const Trajectory& g, const Normalized& p, int n, Vector<T, 4>* w, T* h) {
+void userGuess(const Trajectory& g, const Normalized& p, int n, const std::vector<T>& frac, Vector<T, 4>* w, T* h) {
   const double tf = g.times.back() - g.times.front();
   for (int i = 0; i <= n; ++i) {
-    const double t = g.times.front() + tf * i / n;
+    const double t = g.times.front() + tf * double(frac[i]);
     const auto s = g.stateAt(t);
     w[i] = Vector<T, 4>(T((s[0] - p.x0) / p.rho), T((s[1] - p.y0) / p.rho), T(s[2] - p.thOffset),
                         T(g.controlAt(t) * p.rho / p.speed));
@@ -192,13 +207,32 @@ void buildEdgeStart(const EdgeQuery& q, const DubinsCar& car, const SolveOptions
   // never binds at an optimum but keeps h away from zero.
   const double dist = std::hypot(p.gx, p.gy);
   nlp.hMin = T(std::max(0.5 * dist, 1e-4) / n);
+  // Mesh: interval scales (summing to n) and the knots' time fractions.
+  std::vector<T> frac(n + 1);
+  nlp.scale.clear();
+  if (opt.intervalFractions.empty()) {
+    for (int i = 0; i <= n; ++i) frac[i] = T(i) / T(n);
+  } else {
+    double sum = 0;
+    for (double f : opt.intervalFractions) sum += f;
+    double acc = 0;
+    nlp.scale.resize(n);
+    frac[0] = T(0);
+    for (int j = 0; j < n; ++j) {
+      nlp.scale[j] = T(opt.intervalFractions[j] * n / sum);
+      acc += opt.intervalFractions[j];
+      frac[j + 1] = T(acc / sum);
+    }
+    frac[n] = T(1);
+  }
   x.w.resize(n + 1);
   if (q.guess != nullptr)
-    userGuess(*q.guess, p, n, x.w.data(), &x.h);
+    userGuess(*q.guess, p, n, frac, x.w.data(), &x.h);
   else if (s < opt.starts)
-    guessKnots(static_cast<GuessPattern>(s), n, T(p.th0), T(p.gx), T(p.gy), T(p.thg), T(1), x.w.data(), &x.h);
+    guessKnots(static_cast<GuessPattern>(s), n, T(p.th0), T(p.gx), T(p.gy), T(p.thg), T(1), x.w.data(), &x.h,
+               frac.data());
   else
-    dubinsWarmStart(p, n, x.w.data(), &x.h);
+    dubinsWarmStart(p, n, frac, x.w.data(), &x.h);
   // The goal heading branch is the one the guess ends on.
   const double branch = p.thg + kTwoPi * std::round((double(x.w[n].template ve<2>()) - p.thg) / kTwoPi);
   nlp.goal = Vector<T, 3>(T(p.gx), T(p.gy), T(branch));
@@ -264,14 +298,16 @@ EdgeResult solveEdgeImpl(const EdgeQuery& q, Span<const DubinsCar> cars, const S
   tr.states.resize(n + 1);
   tr.controls.resize(n + 1);
   tr.times.resize(n + 1);
+  auto intervalLen = [&](int j) { return nlp.scale.empty() ? best.h : nlp.scale[j] * best.h; };
   double maxViol = 0.0;
   for (int k = 0; k <= n; ++k) {
     const Vector<T, 4>& wk = best.w[k];
     tr.states[k] = {p.x0 + p.rho * double(wk[0]), p.y0 + p.rho * double(wk[1]), double(wk[2]) + p.thOffset};
     tr.controls[k] = double(wk[3]) / tScale;
-    tr.times[k] = double(best.h) * k * tScale;
+    tr.times[k] = (k == 0 ? 0.0 : tr.times[k - 1] + double(intervalLen(k - 1)) * tScale);
     maxViol = std::max(maxViol, std::abs(double(wk[3])) - 1.0);
   }
+  tr.times[n] = res.tf;  // the scales sum to n up to rounding
   // Start and goal exactly as given (the solver held them fixed up to rounding).
   tr.states[0] = q.start;
   tr.states[n][0] = q.goal[0];
@@ -285,7 +321,7 @@ EdgeResult solveEdgeImpl(const EdgeQuery& q, Span<const DubinsCar> cars, const S
       z[i] = double(best.w[j][i]);
       z[4 + i] = double(best.w[j + 1][i]);
     }
-    z[8] = double(best.h);
+    z[8] = double(intervalLen(j));
     DubinsIntervalEval<double> ev;
     dubinsInterval(z, static_cast<const Vector<double, 3>*>(nullptr), ev);
     maxDef = std::max({maxDef, std::abs(ev.c[0]) * p.rho, std::abs(ev.c[1]) * p.rho, std::abs(ev.c[2])});

@@ -315,6 +315,40 @@ TEST(DubinsSolver, IntervalCountExtremes) {
   }
 }
 
+TEST(DubinsSolver, GradedMeshPerIntervalDurations) {
+  const auto qs = randomPairs(30, 14u, 1.0);
+  const std::vector<gto::DubinsCar> cars{{2.0, 1.0}};
+  gto::SolveOptions opt;
+  opt.intervals = 40;
+  const auto uniform = gto::CpuParallelBackend(2).solve(qs, cars, opt);
+  // Finer near both ends (fractions 1 .. 4 .. 1).
+  for (int j = 0; j < opt.intervals; ++j) opt.intervalFractions.push_back(1.0 + 3.0 * std::sin(M_PI * (j + 0.5) / 40));
+  const auto graded = gto::CpuParallelBackend(2).solve(qs, cars, opt);
+  for (std::size_t i = 0; i < qs.size(); ++i) {
+    ASSERT_EQ(graded[i].status, EdgeStatus::kConverged) << i;
+    ASSERT_EQ(uniform[i].status, EdgeStatus::kConverged) << i;
+    const auto& tr = graded[i].trajectory;
+    const double ratio = (tr.times[1] - tr.times[0]) / (tr.times[20] - tr.times[19]);
+    EXPECT_NEAR(ratio, opt.intervalFractions[0] / opt.intervalFractions[19], 1e-9);
+    EXPECT_DOUBLE_EQ(tr.times.back(), graded[i].tf);
+    EXPECT_LE(graded[i].maxDefect, 1e-8);
+    const double ref = dubinsLength(qs[i], 1.0);
+    EXPECT_GE(graded[i].cost, ref * (1 - 1e-3));
+    // Same local optimum as the uniform mesh where both found the global one.
+    if (std::abs(uniform[i].cost - ref) < 1e-3 * ref) {
+      EXPECT_NEAR(graded[i].cost, ref, 2e-3 * ref) << i;
+    }
+    const auto end = simulate(tr, 10);
+    EXPECT_LE(std::hypot(end[0] - qs[i].goal[0], end[1] - qs[i].goal[1]), 1e-3 * graded[i].cost) << i;
+  }
+  gto::CpuSerialBackend be;
+  opt.intervalFractions.resize(39);
+  EXPECT_THROW(be.solve(qs, cars, opt), std::invalid_argument);
+  opt.intervalFractions.assign(40, 1.0);
+  opt.intervalFractions[3] = -1.0;
+  EXPECT_THROW(be.solve(qs, cars, opt), std::invalid_argument);
+}
+
 TEST(DubinsSolver, FloatPrecisionTracksDouble) {
   const auto qs = randomPairs(100, 12u, 1.0);
   const std::vector<gto::DubinsCar> cars{{1.0, 1.0}};

@@ -49,6 +49,8 @@ struct DubinsNlp {
   Vector<T, 3> goal;             ///< goal pose, heading on the branch to reach
   T hMin = T(0);                 ///< lower bound of the interval length
   CostKind cost = CostKind::kPathLength;  ///< objective
+  /// Interval j lasts scale[j] * h (a graded mesh; the scales sum to n). Empty: uniform.
+  std::vector<T> scale;
 };
 
 /// Primal-dual point of the NLP: the solver's input (primal part) and output.
@@ -294,17 +296,29 @@ class DubinsIpSolver {
 
   // ---- evaluation ----
 
+  /// Length of interval j for mean length h.
+  T intervalLength(int j, T h) const { return nlp_.scale.empty() ? h : nlp_.scale[j] * h; }
+
   void evaluate(const DubinsPoint<T>& x, bool withHessian) {
     for (int j = 0; j < n_; ++j) {
-      const Vector<T, kDubinsLocalVars> z = localVars(x.w[j], x.w[j + 1], x.h);
+      const Vector<T, kDubinsLocalVars> z = localVars(x.w[j], x.w[j + 1], intervalLength(j, x.h));
       dubinsInterval(z, withHessian ? &x.lam[j] : static_cast<const Vector<T, 3>*>(nullptr), ev_[j]);
+      if (nlp_.scale.empty()) continue;
+      // Chain rule for h_j = scale_j h: the h column and row pick up the factor.
+      const T sj = nlp_.scale[j];
+      for (int r = 0; r < 3; ++r) ev_[j].jac(r, 8) *= sj;
+      if (!withHessian) continue;
+      for (int i = 0; i < kDubinsLocalVars; ++i) {
+        ev_[j].hess(i, 8) *= sj;
+        ev_[j].hess(8, i) *= sj;
+      }
     }
   }
 
   bool chord() const { return nlp_.cost == CostKind::kChordLength; }
 
   T objectiveOf(const std::vector<Vector<T, 4>>& w, T h) const {
-    if (!chord()) return T(n_) * h;  // the sum of the interval costs h, in one product
+    if (!chord()) return T(n_) * h;  // the sum of the interval lengths (the scales sum to n)
     T f = T(0);
     DubinsCostEval<T> ce;
     for (int j = 0; j < n_; ++j) {
@@ -320,10 +334,10 @@ class DubinsIpSolver {
     T gh = T(0);
     DubinsCostEval<T> ce;
     for (int j = 0; j < n_; ++j) {
-      dubinsIntervalCost(chord(), localVars(x.w[j], x.w[j + 1], x.h), false, ce);
+      dubinsIntervalCost(chord(), localVars(x.w[j], x.w[j + 1], intervalLength(j, x.h)), false, ce);
       gw_[j] = gw_[j] + ce.grad.template segment<0, 4>();
       gw_[j + 1] = gw_[j + 1] + ce.grad.template segment<4, 4>();
-      gh += ce.grad.template ve<8>();
+      gh += ce.grad.template ve<8>() * (nlp_.scale.empty() ? T(1) : nlp_.scale[j]);
     }
     return gh;
   }
@@ -600,7 +614,8 @@ class DubinsIpSolver {
     if (!(h > nlp_.hMin)) return std::numeric_limits<T>::infinity();
     barrier -= std::log(h - nlp_.hMin);
     for (int j = 0; j < n_; ++j) {
-      dubinsInterval(localVars(w[j], w[j + 1], h), static_cast<const Vector<T, 3>*>(nullptr), trialEv_);
+      dubinsInterval(localVars(w[j], w[j + 1], intervalLength(j, h)), static_cast<const Vector<T, 3>*>(nullptr),
+                     trialEv_);
       socC_[j] = trialEv_.c;
       for (int i = 0; i < 3; ++i) c1 += std::abs(trialEv_.c[i]);
     }

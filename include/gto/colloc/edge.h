@@ -88,6 +88,10 @@ enum class Precision : std::uint8_t {
 struct SolveOptions {
   Precision precision = Precision::kDouble;  ///< arithmetic
   int intervals = 64;               ///< N, 2 .. kMaxIntervals
+  /// Per-interval durations Delta t_j = f_j / sum(f) * t_f (a graded mesh, e.g. finer
+  /// where the car turns); N positive entries, or empty for the uniform t_f / N. t_f stays
+  /// the one free time variable.
+  std::vector<double> intervalFractions;
   CostKind cost = CostKind::kPathLength;  ///< objective
   int starts = 7;                   ///< K initial guesses per edge (1 .. kMaxStarts), best kept
   bool dubinsWarmStart = false;     ///< add the analytic Dubins path as one more start

@@ -164,10 +164,12 @@ GTO_HD bool guessProgram(GuessPattern p, T th0, T gx, T gy, T thg, HeadingProgra
   return true;
 }
 
-/// Fills knots w[0..n] = (x, y, theta, u) and the interval length h of pattern p for the
-/// normalized pair; the heading ends on the branch the pattern implies. |u| <= uMax.
+/// Fills knots w[0..n] = (x, y, theta, u) and the mean interval length h of pattern p for
+/// the normalized pair; the heading ends on the branch the pattern implies. |u| <= uMax.
+/// Knot i sits at time fraction knotFrac[i] (0 .. 1, increasing), or i / n if null.
 template <typename T>
-GTO_HD void guessKnots(GuessPattern p, int n, T th0, T gx, T gy, T thg, T uMax, Vector<T, 4>* w, T* h) {
+GTO_HD void guessKnots(GuessPattern p, int n, T th0, T gx, T gy, T thg, T uMax, Vector<T, 4>* w, T* h,
+                       const T* knotFrac = nullptr) {
   const T twoPi = T(6.283185307179586476925286766559);
   HeadingProgram<T> prog;
   if (!guessProgram(p, th0, gx, gy, thg, &prog)) {
@@ -196,7 +198,7 @@ GTO_HD void guessKnots(GuessPattern p, int n, T th0, T gx, T gy, T thg, T uMax, 
     T ex, ey;
     pose(tf, &ex, &ey);
     for (int i = 0; i <= n; ++i) {
-      const T s = T(i) / T(n);
+      const T s = knotFrac != nullptr ? knotFrac[i] : T(i) / T(n);
       T x, y;
       pose(s * tf, &x, &y);
       w[i] = Vector<T, 4>(x + s * (gx - ex), y + s * (gy - ey), th0 + s * delta, omega);
@@ -211,7 +213,7 @@ GTO_HD void guessKnots(GuessPattern p, int n, T th0, T gx, T gy, T thg, T uMax, 
   detail::programPose(prog, th0, tf, &ex, &ey, &eth, &seg);
   const T branch = thg + twoPi * std::floor((eth - thg) / twoPi + T(0.5));
   for (int i = 0; i <= n; ++i) {
-    const T s = T(i) / T(n);
+    const T s = knotFrac != nullptr ? knotFrac[i] : T(i) / T(n);
     T x, y, th;
     detail::programPose(prog, th0, s * tf, &x, &y, &th, &seg);
     w[i] = Vector<T, 4>(x + s * (gx - ex), y + s * (gy - ey), th + s * (branch - eth),
