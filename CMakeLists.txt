@@ -71,6 +71,7 @@ endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 include(cmake/ompl_target.cmake)
+include(cmake/ipopt.cmake)
 
 # ---- The library ------------------------------------------------------------------------------
 add_subdirectory(src)

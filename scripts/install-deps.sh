@@ -3,7 +3,7 @@
 # The CUDA toolkit is expected at /usr/local/cuda (optional: without it the CPU parts build).
 set -euo pipefail
 packages=(cmake make g++ pkg-config libeigen3-dev libgtest-dev libompl-dev
-          libboost-program-options-dev nlohmann-json3-dev)
+          libboost-program-options-dev nlohmann-json3-dev coinor-libipopt-dev)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -14,3 +14,16 @@ install(TARGETS gputrajopt EXPORT gputrajoptTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# The Ipopt backend (cmake/ipopt.cmake). The library is static, so its private link items
+# are exported as well: the build links the imported target, the installed package the same
+# libraries by full path (the package config does not define PkgConfig::IPOPT).
+if(GTO_HAVE_IPOPT)
+  target_sources(gputrajopt PRIVATE ipopt_backend.cpp)
+  set(gto_ipopt_installed_libs)
+  foreach(lib IN LISTS IPOPT_LINK_LIBRARIES)
+    list(APPEND gto_ipopt_installed_libs "$<INSTALL_INTERFACE:${lib}>")
+  endforeach()
+  target_link_libraries(gputrajopt PRIVATE $<BUILD_INTERFACE:PkgConfig::IPOPT> ${gto_ipopt_installed_libs})
+  target_compile_definitions(gputrajopt PUBLIC GTO_HAVE_IPOPT=1)
+endif()
