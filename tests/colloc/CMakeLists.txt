@@ -3,3 +3,9 @@ target_sources(gto_tests PRIVATE colloc_derivatives_test.cpp block_tridiag_test.
 if(GTO_HAVE_IPOPT)
   target_sources(gto_tests PRIVATE ipopt_test.cpp)
 endif()
+# Under ASan/UBSan the big batches shrink (GTO_TEST_SANITIZE): the point there is memory
+# and undefined behaviour; the accuracy targets are checked at full size in the main build.
+if(GTO_SANITIZE)
+  set_source_files_properties(dubins_solver_test.cpp ipopt_test.cpp TARGET_DIRECTORY gto_tests PROPERTIES
+    COMPILE_DEFINITIONS GTO_TEST_SANITIZE=1)
+endif()

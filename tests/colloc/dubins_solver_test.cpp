@@ -27,6 +27,12 @@ using gto::EdgeStatus;
 using gto::test::dubinsLength;
 using gto::test::randomPairs;
 
+#ifdef GTO_TEST_SANITIZE
+constexpr int kOptimalityPairs = 200;
+#else
+constexpr int kOptimalityPairs = 1000;
+#endif
+
 /// Classic RK4 of (v cos th, v sin th, u(t)) with u linear between knots, `sub` steps
 /// per interval; returns the end state. Independent of the collocation splines.
 std::array<double, 3> simulate(const gto::Trajectory& tr, int sub) {
@@ -56,27 +62,6 @@ std::array<double, 3> simulate(const gto::Trajectory& tr, int sub) {
   }
   return s;
 }
-
-/// Results of the 1,000-pair optimality batch, solved once for the tests that read it.
-class DubinsOptimality : public ::testing::Test {
- protected:
-  static void SetUpTestSuite() {
-    queries_ = new std::vector<EdgeQuery>(randomPairs(1000, 20261213u, 1.0));
-    gto::SolveOptions opt;
-    opt.intervals = 64;
-    gto::CpuParallelBackend backend;
-    const std::vector<gto::DubinsCar> cars{{1.0, 1.0}};
-    results_ = new std::vector<EdgeResult>(backend.solve(*queries_, cars, opt));
-  }
-  static void TearDownTestSuite() {
-    delete queries_;
-    delete results_;
-  }
-  static std::vector<EdgeQuery>* queries_;
-  static std::vector<EdgeResult>* results_;
-};
-std::vector<EdgeQuery>* DubinsOptimality::queries_ = nullptr;
-std::vector<EdgeResult>* DubinsOptimality::results_ = nullptr;
 
 /// Checks the gap distribution against a reference length per pair (nullopt: skipped).
 void checkGaps(const std::vector<EdgeResult>& res, const std::vector<std::optional<double>>& ref,
@@ -109,31 +94,39 @@ void checkGaps(const std::vector<EdgeResult>& res, const std::vector<std::option
   EXPECT_GE(gaps.front(), -0.001) << what << ": below the analytic optimum, so the dynamics are not met";
 }
 
-TEST_F(DubinsOptimality, WithinOnePercentOfOurAnalyticDubins) {
-  std::vector<std::optional<double>> ref;
-  for (const auto& q : *queries_) ref.push_back(dubinsLength(q, 1.0));
-  checkGaps(*results_, ref, "ours");
-}
+// One test (one process under ctest) for the whole batch: solving it is the expensive part.
+// The sanitizer build checks memory and UB on a fifth of the pairs; the targets are the
+// main build's.
+TEST(DubinsOptimality, ThousandPairsAgainstAnalyticDubinsAndRk4) {
+  const auto queries = randomPairs(kOptimalityPairs, 20261213u, 1.0);
+  gto::SolveOptions opt;
+  opt.intervals = 64;
+  const std::vector<gto::DubinsCar> cars{{1.0, 1.0}};
+  const auto results = gto::CpuParallelBackend().solve(queries, cars, opt);
 
-TEST_F(DubinsOptimality, WithinOnePercentOfOmplDubinsWhereOmplAnswers) {
+  // Optimality against our analytic Dubins length and against OMPL's where it answers.
+  std::vector<std::optional<double>> ours;
+  for (const auto& q : queries) ours.push_back(dubinsLength(q, 1.0));
+  checkGaps(results, ours, "ours");
   std::vector<gto::test::PosePair> pairs;
-  for (const auto& q : *queries_) pairs.push_back({q.start, q.goal});
-  const auto ref = gto::test::omplDubinsDistances(pairs, 1.0);
-  const auto answered = std::count_if(ref.begin(), ref.end(), [](const auto& r) { return r.has_value(); });
-  std::printf("OMPL answered %ld of %zu pairs\n", static_cast<long>(answered), ref.size());
-  ASSERT_GT(answered, 500);
-  checkGaps(*results_, ref, "OMPL");
-}
+  for (const auto& q : queries) pairs.push_back({q.start, q.goal});
+  const auto ompl = gto::test::omplDubinsDistances(pairs, 1.0);
+  const auto answered = std::count_if(ompl.begin(), ompl.end(), [](const auto& r) { return r.has_value(); });
+  std::printf("OMPL answered %ld of %zu pairs\n", static_cast<long>(answered), ompl.size());
+  ASSERT_GT(answered, kOptimalityPairs / 2);
+  checkGaps(results, ompl, "OMPL");
 
-TEST_F(DubinsOptimality, ReturnedControlsReachTheGoalUnderRk4) {
-  int checked = 0;
+  // Feasibility: RK4 of the returned controls at 10x the knot resolution.
+  int checked = 0, converged = 0;
   double worst = 0, worstHeading = 0, worstViolation = 0;
-  for (std::size_t i = 0; i < results_->size(); ++i) {
-    const EdgeResult& r = (*results_)[i];
+  for (std::size_t i = 0; i < results.size(); ++i) {
+    const EdgeResult& r = results[i];
     if (r.status != EdgeStatus::kConverged) continue;
+    ++converged;
+    EXPECT_LE(r.maxDefect, 1e-8) << "pair " << i;
     ++checked;
     const auto end = simulate(r.trajectory, 10);
-    const auto& g = (*queries_)[i].goal;
+    const auto& g = queries[i].goal;
     const double miss = std::hypot(end[0] - g[0], end[1] - g[1]) / r.cost;
     const double headingMiss = std::abs(std::remainder(end[2] - g[2], 2 * M_PI));
     worst = std::max(worst, miss);
@@ -146,18 +139,7 @@ TEST_F(DubinsOptimality, ReturnedControlsReachTheGoalUnderRk4) {
   }
   std::printf("RK4 (10 steps per interval): %d edges, worst end miss %.2e x length, heading %.2e rad, "
               "bound violation %.1e\n", checked, worst, worstHeading, worstViolation);
-  EXPECT_GT(checked, 990);
-}
-
-TEST_F(DubinsOptimality, EveryEdgeConvergedWithSmallDefects) {
-  int converged = 0;
-  for (const auto& r : *results_) {
-    converged += r.status == EdgeStatus::kConverged;
-    if (r.status == EdgeStatus::kConverged) {
-      EXPECT_LE(r.maxDefect, 1e-8);
-    }
-  }
-  EXPECT_EQ(converged, static_cast<int>(results_->size()));
+  EXPECT_EQ(converged, kOptimalityPairs);
 }
 
 TEST(DubinsSolver, ParallelIsBitIdenticalToSerial) {
@@ -296,6 +278,39 @@ TEST(DubinsSolver, BatchLevelErrorsThrowAndEmptyBatchIsEmpty) {
   EXPECT_THROW(be.solve(qs, std::vector<gto::DubinsCar>{}, opt), std::invalid_argument);
   EXPECT_TRUE(be.solve(std::vector<EdgeQuery>{}, cars, opt).empty());
   EXPECT_TRUE(gto::CpuParallelBackend(2).solve(std::vector<EdgeQuery>{}, cars, opt).empty());
+}
+
+TEST(DubinsSolver, IterationLimitAndHostileGuessesGetTheirStatus) {
+  const auto qs = randomPairs(6, 17u, 1.0);
+  const std::vector<gto::DubinsCar> cars{{1.0, 1.0}};
+  gto::SolveOptions opt;
+  opt.intervals = 32;
+  opt.maxIterations = 2;
+  for (const auto& r : gto::CpuSerialBackend().solve(qs, cars, opt)) {
+    EXPECT_EQ(r.status, EdgeStatus::kMaxIterations);
+    EXPECT_EQ(r.iterations, 2);
+    EXPECT_EQ(r.trajectory.states.size(), 33u);  // the last iterate comes back
+  }
+  // A user guess far out of scale: a status, never a crash or a non-finite "converged".
+  gto::Trajectory wild;
+  for (int k = 0; k < 5; ++k) {
+    wild.states.push_back({1e150 * (k % 2 ? 1 : -1), 3e149 * k, 1e140});
+    wild.controls.push_back(1e100);
+    wild.times.push_back(k * 1e-200);
+  }
+  opt.maxIterations = 200;
+  std::vector<EdgeQuery> batch(qs.begin(), qs.end());
+  batch[2].guess = &wild;
+  const auto res = gto::CpuSerialBackend().solve(batch, cars, opt);
+  if (res[2].status == EdgeStatus::kConverged) {
+    EXPECT_TRUE(std::isfinite(res[2].cost));
+    EXPECT_LE(res[2].maxDefect, 1e-8);
+  } else {
+    EXPECT_TRUE(res[2].status == EdgeStatus::kNumericalFailure || res[2].status == EdgeStatus::kMaxIterations ||
+                res[2].status == EdgeStatus::kLocallyInfeasible)
+        << gto::edgeStatusName(res[2].status);
+  }
+  for (int i : {0, 1, 3, 4, 5}) EXPECT_EQ(res[i].status, EdgeStatus::kConverged);
 }
 
 TEST(DubinsSolver, IntervalCountExtremes) {

@@ -176,8 +176,13 @@ Agreement compareStarts(const std::vector<EdgeQuery>& qs, const gto::DubinsCar& 
 TEST(Ipopt, SameStartSameOptimumAsOurSolver) {
   gto::SolveOptions opt;
   opt.intervals = 64;
-  const Agreement r = compareStarts(randomPairs(105, 20260311u, 1.0), {1.0, 1.0}, opt, "path length");
-  EXPECT_GE(r.pairsAgreeing, 100);
+#ifdef GTO_TEST_SANITIZE
+  const int pairs = 21, needed = 20;  // memory and UB checks; the targets are the main build's
+#else
+  const int pairs = 105, needed = 100;
+#endif
+  const Agreement r = compareStarts(randomPairs(pairs, 20260311u, 1.0), {1.0, 1.0}, opt, "path length");
+  EXPECT_GE(r.pairsAgreeing, needed);
   // Other local optima must stay the exception (measured: 23 of 702).
   EXPECT_GE(r.agree, r.bothConv * 9 / 10);
   // Wrong second derivatives leave the optima right but cost Ipopt convergence (measured:
