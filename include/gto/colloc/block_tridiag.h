@@ -34,10 +34,16 @@ struct BorderedBlockTridiag {
   /// Width of the coupling.
   static constexpr int kW = B - C0;
 
+  /// Pivot test of the blocks, relative to their largest entry: eps^2, far below Lu's
+  /// default. Interior-point blocks mix barrier terms near 1/mu with O(1) Jacobians, and
+  /// partial pivoting is backward stable whatever their conditioning, so only pivots that
+  /// are zero for all practical purposes count as singular.
+  static constexpr T kPivotTol = Epsilon<T>::value * Epsilon<T>::value;
+
   /// Factors the block part: P[j] = D_j - L_j P_{j-1}^-1 L_j^T. False if a pivot block is
   /// singular (then P is partly written and must not be used).
   static bool factor(int n, const Matrix<T, B, B>* D, const Matrix<T, B, B>* L, Lu<T, B>* P) {
-    P[0] = Lu<T, B>(D[0]);
+    P[0] = Lu<T, B>(D[0], kPivotTol);
     if (!P[0].ok()) return false;
     Matrix<T, B, kW> unit = Matrix<T, B, kW>::zero();
     for (int k = 0; k < kW; ++k) unit(C0 + k, k) = T(1);
@@ -48,7 +54,7 @@ struct BorderedBlockTridiag {
       const Matrix<T, B, kW> lw = L[j].template block<0, C0, B, kW>();
       const Matrix<T, B, kW> lx = lw * xw;
       const Matrix<T, B, B> pj = D[j] - lx * lw.transpose();
-      P[j] = Lu<T, B>(pj);
+      P[j] = Lu<T, B>(pj, kPivotTol);
       if (!P[j].ok()) return false;
     }
     return true;
