@@ -5,21 +5,27 @@ target_sources(gto_tests PRIVATE
   core_static_test.cpp
   decomp_rotation_test.cpp
 )
-# The Eigen-reference sweeps (every op at sizes 1..12/16, float and double) instantiate
-# thousands of fully unrolled functions; under ASan/UBSan instrumentation one such file takes
-# ~6 CPU-minutes even at -O0, which CI's 2 cores cannot afford. They are pure header
-# arithmetic on fixed-size arrays, covered by the main build and on the device; the
-# sanitizer build runs the rest.
-if(NOT GTO_SANITIZE)
-  target_sources(gto_tests PRIVATE
-    core_cwise_test.cpp
-    core_product_test.cpp
-    core_block_test.cpp
-    core_reduce_test.cpp
-    decomp_lu_test.cpp
-    decomp_cholesky_test.cpp
-    decomp_cases_test.cpp
-  )
+# The Eigen-reference sweeps: every op at sizes 1..12 (core) and 1..16 (factorizations),
+# float and double, thousands of fully unrolled functions. Under ASan/UBSan the full sweeps
+# take ~6 CPU-minutes a file even at -O0 (18+ at the build type's -O2 -g), which CI's 2 cores
+# cannot afford. So the sanitizer build compiles them with GTO_TEST_REDUCED_SIZES, a subset of
+# the sizes that keeps size 1, small non-powers of two and the maximum (tests/linalg/case.h),
+# and at -O0 -g1 (the last -O wins; line tables only, enough for the sanitizers' stack
+# traces): ~2 CPU-minutes a file, where -O2 -g still takes ~10.
+set(gto_linalg_sweeps
+  core_cwise_test.cpp
+  core_product_test.cpp
+  core_block_test.cpp
+  core_reduce_test.cpp
+  decomp_lu_test.cpp
+  decomp_cholesky_test.cpp
+  decomp_cases_test.cpp
+)
+target_sources(gto_tests PRIVATE ${gto_linalg_sweeps})
+if(GTO_SANITIZE)
+  set_source_files_properties(${gto_linalg_sweeps} TARGET_DIRECTORY gto_tests PROPERTIES
+    COMPILE_DEFINITIONS GTO_TEST_REDUCED_SIZES=1
+    COMPILE_OPTIONS "-O0;-g1")
 endif()
 if(GTO_HAVE_CUDA)
   target_sources(gto_tests PRIVATE

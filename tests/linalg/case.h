@@ -9,6 +9,12 @@
 //   template <typename T> GTO_HD static void run(const T* in, T* out);      // host + device
 // makeInput draws seeded random inputs suited to the case (never zeros; well-conditioned
 // where the operation needs it). run() must use only gto/linalg.
+//
+// Size sweeps: the Eigen-checked host tests run every operation at sizes 1..12 (core) and
+// 1..16 (factorizations). With GTO_TEST_REDUCED_SIZES defined (the sanitizer build, where
+// instrumenting every size of every fully unrolled case costs minutes a file) they run a
+// subset that keeps the edge cases: size 1, small sizes and non-powers of two, and the
+// maximum (cases_core.h, cases_decomp.h, decomp_test_util.h).
 #pragma once
 
 #include <random>

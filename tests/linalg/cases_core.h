@@ -589,6 +589,7 @@ struct CrossCase : CaseBase<6, 24> {
 
 // ---- Size sweeps -----------------------------------------------------------------------------
 
+#ifndef GTO_TEST_REDUCED_SIZES
 /// Squares 1..12 and four non-square shapes.
 template <template <int, int> class Case>
 using ShapeSweep = CaseList<Case<1, 1>, Case<2, 2>, Case<3, 3>, Case<4, 4>, Case<5, 5>, Case<6, 6>,
@@ -598,6 +599,17 @@ using ShapeSweep = CaseList<Case<1, 1>, Case<2, 2>, Case<3, 3>, Case<4, 4>, Case
 template <template <int> class Case>
 using SizeSweep = CaseList<Case<1>, Case<2>, Case<3>, Case<4>, Case<5>, Case<6>, Case<7>, Case<8>,
                            Case<9>, Case<10>, Case<11>, Case<12>>;
+#else
+/// Reduced sweep (see case.h): squares 1, 2, 3, 7, 12 (one element, the smallest with
+/// off-diagonal entries, small and larger non-powers of two, the maximum) and the same four
+/// non-square shapes.
+template <template <int, int> class Case>
+using ShapeSweep = CaseList<Case<1, 1>, Case<2, 2>, Case<3, 3>, Case<7, 7>, Case<12, 12>,
+                            Case<1, 12>, Case<12, 1>, Case<3, 7>, Case<7, 3>>;
+/// Reduced sweep: sizes 1, 2, 3, 7, 12.
+template <template <int> class Case>
+using SizeSweep = CaseList<Case<1>, Case<2>, Case<3>, Case<7>, Case<12>>;
+#endif
 
 template <int N>
 using SquareProduct = ProductCase<N, N, N>;

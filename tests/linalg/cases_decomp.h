@@ -265,9 +265,21 @@ struct RotationKinematicsCase {
   }
 };
 
+#ifndef GTO_TEST_REDUCED_SIZES
 /// Sizes for the factorizations: the small ones the models use, and up to 16.
 template <template <int> class Case>
 using FactorSizes = CaseList<Case<1>, Case<2>, Case<3>, Case<4>, Case<6>, Case<8>, Case<12>, Case<16>>;
+/// Sizes of the quasi-definite LDLT cases (N >= 2: one positive and one negative pivot at least).
+template <template <int> class Case>
+using QuasiDefiniteSizes = CaseList<Case<2>, Case<3>, Case<6>, Case<12>, Case<16>>;
+#else
+/// Reduced sizes (see case.h): 1, 2, 3 and the maximum, 16.
+template <template <int> class Case>
+using FactorSizes = CaseList<Case<1>, Case<2>, Case<3>, Case<16>>;
+/// Reduced quasi-definite sizes: the smallest, an odd one (K = 2 of 3) and the maximum.
+template <template <int> class Case>
+using QuasiDefiniteSizes = CaseList<Case<2>, Case<3>, Case<16>>;
+#endif
 
 }  // namespace decomp
 
@@ -275,9 +287,7 @@ using FactorSizes = CaseList<Case<1>, Case<2>, Case<3>, Case<4>, Case<6>, Case<8
 using DecompCases = typename ConcatCases<
     decomp::FactorSizes<decomp::LuCase>, decomp::FactorSizes<decomp::LltCase>,
     decomp::FactorSizes<decomp::LdltCase>,
-    CaseList<decomp::LdltQuasiDefiniteCase<2>, decomp::LdltQuasiDefiniteCase<3>,
-             decomp::LdltQuasiDefiniteCase<6>, decomp::LdltQuasiDefiniteCase<12>,
-             decomp::LdltQuasiDefiniteCase<16>>,
+    decomp::QuasiDefiniteSizes<decomp::LdltQuasiDefiniteCase>,
     CaseList<decomp::RotationVectorCase, decomp::QuaternionCase,
              decomp::RotationKinematicsCase>>::type;
 

@@ -1,5 +1,6 @@
-// gto::Llt and gto::Ldlt against Eigen's LLT and LDLT: sizes 1..16, float and double, seeded
-// random SPD and quasi-definite inputs; non-SPD and singular inputs reported as failures.
+// gto::Llt and gto::Ldlt against Eigen's LLT and LDLT: sizes 1..16 (a subset under
+// GTO_TEST_REDUCED_SIZES), float and double, seeded random SPD and quasi-definite inputs;
+// non-SPD and singular inputs reported as failures.
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
@@ -52,7 +53,7 @@ void expectLdltMatchesEigen(const gto::Matrix<T, N, N>& a, int negatives, std::m
 template <typename T>
 void sweepSizes() {
   std::mt19937 rng(gto::test::kSeed);
-  gto::test::forEachSize<16>([&](auto n) {
+  gto::test::forEachSweepSize([&](auto n) {
     constexpr int N = decltype(n)::value;
     const gto::Matrix<T, N, N> spd = gto::test::randomSpd<T, N>(rng);
     expectLltMatchesEigen<T, N>(spd, rng);
@@ -78,7 +79,7 @@ TEST(CholeskyLlt, AndLdltMatchEigenDouble) { sweepSizes<double>(); }
 template <typename T>
 void expectFailuresReported() {
   std::mt19937 rng(gto::test::kSeed + 2);
-  gto::test::forEachSize<16>([&](auto n) {
+  gto::test::forEachSweepSize([&](auto n) {
     constexpr int N = decltype(n)::value;
     SCOPED_TRACE(::testing::Message() << "N=" << N);
     // Zero matrix: no positive pivot, no nonzero pivot; solves stay finite.

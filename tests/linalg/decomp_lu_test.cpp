@@ -1,5 +1,6 @@
-// gto::Lu against Eigen's PartialPivLU: sizes 1..16, float and double, seeded random
-// inputs; singular and NaN inputs must be reported, never turned into NaN results silently.
+// gto::Lu against Eigen's PartialPivLU: sizes 1..16 (a subset under GTO_TEST_REDUCED_SIZES),
+// float and double, seeded random inputs; singular and NaN inputs must be reported, never
+// turned into NaN results silently.
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
@@ -49,7 +50,7 @@ void expectLuMatchesEigen(const gto::Matrix<T, N, N>& a, std::mt19937& rng, cons
 template <typename T>
 void sweepSizes() {
   std::mt19937 rng(gto::test::kSeed);
-  gto::test::forEachSize<16>([&](auto n) {
+  gto::test::forEachSweepSize([&](auto n) {
     constexpr int N = decltype(n)::value;
     expectLuMatchesEigen<T, N>(gto::test::randomDiagonallyDominant<T, N>(rng), rng, "dominant");
     // Plain random matrices make partial pivoting actually swap rows.
@@ -63,7 +64,7 @@ TEST(Lu, MatchesEigenDouble) { sweepSizes<double>(); }
 template <typename T>
 void expectSingularReported() {
   std::mt19937 rng(gto::test::kSeed + 1);
-  gto::test::forEachSize<16>([&](auto n) {
+  gto::test::forEachSweepSize([&](auto n) {
     constexpr int N = decltype(n)::value;
     SCOPED_TRACE(::testing::Message() << "N=" << N);
     // All zero: det 0, status singular, solves finite.

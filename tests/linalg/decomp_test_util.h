@@ -1,7 +1,8 @@
 // Helpers shared by the decomposition and rotation host tests: gto matrices drawn from the
-// generators of cases_decomp.h, comparisons with Eigen, and size sweeps 1..N. The
-// factorization tests compare with Eigen's dynamic-size types: one instantiation of Eigen's
-// algorithms per scalar type instead of one per size keeps the test's compile time down.
+// generators of cases_decomp.h, comparisons with Eigen, and size sweeps 1..N (forEachSize)
+// and over the factorization sizes (forEachSweepSize). The factorization tests compare with
+// Eigen's dynamic-size types: one instantiation of Eigen's algorithms per scalar type instead
+// of one per size keeps the test's compile time down.
 #pragma once
 
 #include <Eigen/Dense>
@@ -92,6 +93,21 @@ void forEachSizeImpl(F& f, std::integer_sequence<int, Is...>) {
 template <int kMax, typename F>
 void forEachSize(F&& f) {
   forEachSizeImpl(f, std::make_integer_sequence<int, kMax>{});
+}
+
+/// The factorization sweeps: forEachSize<16>, or with GTO_TEST_REDUCED_SIZES (see case.h)
+/// N = 1, 2, 3, 5, 16 (one element; the smallest with a pivot choice and off-diagonal terms;
+/// the smallest where rows 0, 1 and N-1 differ; odd, with K = 3 of 5 quasi-definite pivots;
+/// the maximum).
+template <typename F>
+void forEachSweepSize(F&& f) {
+#ifndef GTO_TEST_REDUCED_SIZES
+  forEachSize<16>(f);
+#else
+  (f(std::integral_constant<int, 1>{}), f(std::integral_constant<int, 2>{}),
+   f(std::integral_constant<int, 3>{}), f(std::integral_constant<int, 5>{}),
+   f(std::integral_constant<int, 16>{}));
+#endif
 }
 
 }  // namespace gto::test
