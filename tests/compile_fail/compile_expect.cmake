@@ -9,23 +9,9 @@
 #
 #   -DCXX=<compiler> -DSTD=<e.g. -std=c++17> -DINCLUDE=<include dir> -DSOURCE=<snippet>
 cmake_minimum_required(VERSION 3.25)
+include("${CMAKE_CURRENT_LIST_DIR}/../../cmake/script_helpers.cmake")  # fail, require_variables
 
-# Printed as is (NOTICE), then a short fatal error: FATAL_ERROR would re-wrap the compiler log.
-function(fail)  # the arguments, concatenated exactly (ARGVn keeps their semicolons)
-  set(msg "")
-  math(EXPR last "${ARGC} - 1")
-  foreach(i RANGE ${last})
-    string(APPEND msg "${ARGV${i}}")
-  endforeach()
-  message(NOTICE "compile_expect: FAIL: ${msg}")
-  message(FATAL_ERROR "compile_expect: failed (see above)")
-endfunction()
-
-foreach(v CXX STD INCLUDE SOURCE)
-  if(NOT DEFINED ${v} OR "${${v}}" STREQUAL "")
-    fail("missing -D${v}=...")
-  endif()
-endforeach()
+require_variables(CXX STD INCLUDE SOURCE)
 file(STRINGS "${SOURCE}" first LIMIT_COUNT 1)
 if(first MATCHES "^// expect-error: (.+)$")
   set(expect error)

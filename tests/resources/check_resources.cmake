@@ -20,22 +20,9 @@
 # offending function. Fails too when it parses no function at all (a changed ptxas output
 # format must not make it pass), or when no function matches KERNELS.
 cmake_minimum_required(VERSION 3.25)
+include("${CMAKE_CURRENT_LIST_DIR}/../../cmake/script_helpers.cmake")  # fail, require_variables
 
-function(fail)  # the arguments, concatenated exactly (ARGVn keeps their semicolons)
-  set(msg "")
-  math(EXPR last "${ARGC} - 1")
-  foreach(i RANGE ${last})
-    string(APPEND msg "${ARGV${i}}")
-  endforeach()
-  message(NOTICE "check_resources: FAIL: ${msg}")  # NOTICE: printed as is, not re-wrapped
-  message(FATAL_ERROR "check_resources: failed (see above)")
-endfunction()
-
-foreach(v SOURCE DB KERNELS WORK)
-  if(NOT DEFINED ${v} OR "${${v}}" STREQUAL "")
-    fail("missing -D${v}=...")
-  endif()
-endforeach()
+require_variables(SOURCE DB KERNELS WORK)
 if(NOT DEFINED WHAT)
   set(WHAT "GTO_RESOURCE_CHECKS in tests/resources/CMakeLists.txt")
 endif()
