@@ -44,8 +44,11 @@ class CpuParallelBackend final : public SteerBackend {
  public:
   /// threads = 0: std::thread::hardware_concurrency().
   explicit CpuParallelBackend(unsigned threads = 0);
+  /// Stops and joins the workers.
   ~CpuParallelBackend() override;
+  /// Not copyable: owns threads.
   CpuParallelBackend(const CpuParallelBackend&) = delete;
+  /// Not copyable: owns threads.
   CpuParallelBackend& operator=(const CpuParallelBackend&) = delete;
   /// "parallel".
   const char* name() const override { return "parallel"; }

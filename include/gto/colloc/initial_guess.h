@@ -43,6 +43,7 @@ template <typename T>
 struct HeadingProgram {
   int turn[3] = {0, 0, 0};           ///< turn direction per segment
   T len[3] = {T(0), T(0), T(0)};     ///< segment lengths (normalized: radius 1)
+  /// Total length (= duration at unit speed).
   GTO_HD_INLINE T total() const { return len[0] + len[1] + len[2]; }
 };
 
