@@ -344,11 +344,17 @@ class DubinsIpSolver {
 
   /// Gradient of the Lagrangian f + lam^T c (no bound terms) into gw_; returns its h part.
   T lagrangianGradient(const DubinsPoint<T>& x) {
-    T gh = objectiveGradient(x);
+    const T gh = objectiveGradient(x);
+    return gh + addJacobianTransposeTimes(x.lam.data(), gw_);
+  }
+
+  /// gw += sum_j J_j^T v_j over the knots of each interval; returns the h part.
+  T addJacobianTransposeTimes(const Vector<T, 3>* v, std::vector<Vector<T, 4>>& gw) const {
+    T gh = T(0);
     for (int j = 0; j < n_; ++j) {
-      const Vector<T, kDubinsLocalVars> g = ev_[j].jac.transpose() * x.lam[j];
-      gw_[j] = gw_[j] + g.template segment<0, 4>();
-      gw_[j + 1] = gw_[j + 1] + g.template segment<4, 4>();
+      const Vector<T, kDubinsLocalVars> g = ev_[j].jac.transpose() * v[j];
+      gw[j] = gw[j] + g.template segment<0, 4>();
+      gw[j + 1] = gw[j + 1] + g.template segment<4, 4>();
       gh += g.template ve<8>();
     }
     return gh;
@@ -684,13 +690,9 @@ class DubinsIpSolver {
     evaluate(x, false);
     T g = T(0);
     std::vector<Vector<T, 4>> gw(n_ + 1, Vector<T, 4>::zero());
-    T gh = T(0);
-    for (int j = 0; j < n_; ++j) {
-      const Vector<T, kDubinsLocalVars> v = ev_[j].jac.transpose() * ev_[j].c;
-      gw[j] = gw[j] + v.template segment<0, 4>();
-      gw[j + 1] = gw[j + 1] + v.template segment<4, 4>();
-      gh += v.template ve<8>();
-    }
+    std::vector<Vector<T, 3>> c(n_);
+    for (int j = 0; j < n_; ++j) c[j] = ev_[j].c;
+    const T gh = addJacobianTransposeTimes(c.data(), gw);
     for (int k = 0; k <= n_; ++k)
       for (int i = 0; i < 4; ++i)
         if (!fixedVar(k, i)) g = std::max(g, std::abs(gw[k][i]));
