@@ -1,15 +1,24 @@
-# CUDA kernels: the ordered 3x3 matrix-product reduction (bench_matreduce) for now.
-# Only sources in this folder include CUDA runtime headers; matreduce.h is plain C++.
-add_library(gputrajopt_cuda STATIC matreduce.cu)
+# CUDA code: the ordered 3x3 matrix-product reduction (bench_matreduce) and the Dubins
+# solver kernel with its backend. Only sources in this folder include CUDA runtime headers;
+# matreduce.h and cuda_backend.h are plain C++.
+add_library(gputrajopt_cuda STATIC matreduce.cu dubins_kernel.cu cuda_backend.cpp)
 add_library(gputrajopt::cuda ALIAS gputrajopt_cuda)
 set_target_properties(gputrajopt_cuda PROPERTIES EXPORT_NAME cuda)  # gputrajopt::cuda when installed too
 # Users write #include "cuda/matreduce.h", in the tree and after install alike.
 target_include_directories(gputrajopt_cuda PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/gputrajopt>)
+# cudart is PUBLIC: the backend's users link the runtime the library calls.
 target_link_libraries(gputrajopt_cuda
-  PUBLIC gputrajopt
-  PRIVATE $<BUILD_INTERFACE:gto_warnings> $<BUILD_INTERFACE:Eigen3::Eigen> CUDA::cudart_static)
+  PUBLIC gputrajopt CUDA::cudart_static
+  PRIVATE $<BUILD_INTERFACE:gto_warnings> $<BUILD_INTERFACE:Eigen3::Eigen>)
+# No FMA contraction in the solver kernel: the CPU backends (x86-64, no -mfma) round every
+# product and sum, and the kernel must do the same arithmetic to take the same branches
+# (identical statuses, costs far inside 1e-9; measured with contraction: a few edges per
+# hundred took another path).
+set_source_files_properties(dubins_kernel.cu PROPERTIES COMPILE_OPTIONS "-fmad=false")
+# Tools that link the library can offer the "cuda" backend.
+target_compile_definitions(gputrajopt_cuda INTERFACE GTO_HAVE_CUDA_BACKEND=1)
 # Eigen::Matrix3f in device code (the Eigen reduction variant) needs relaxed constexpr; #20012
 # is Eigen's own (__host__ __device__ on defaulted functions).
 target_compile_options(gputrajopt_cuda PRIVATE
@@ -18,4 +27,4 @@ install(TARGETS gputrajopt_cuda EXPORT gputrajoptTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(FILES matreduce.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/gputrajopt/cuda)
+install(FILES matreduce.h cuda_backend.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/gputrajopt/cuda)

@@ -12,6 +12,8 @@ target_link_libraries(bench_trajopt PRIVATE gputrajopt Boost::program_options nl
                       gto_warnings)
 
 if(GTO_HAVE_CUDA)
+  target_link_libraries(solve_edges PRIVATE gputrajopt::cuda)
+  target_link_libraries(bench_trajopt PRIVATE gputrajopt::cuda)
   # The seed's matrix-reduction benchmark: ordered product of n 3x3 float matrices.
   add_executable(bench_matreduce bench_matreduce.cpp)
   target_link_libraries(bench_matreduce PRIVATE gputrajopt::cuda Boost::program_options

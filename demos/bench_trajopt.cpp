@@ -2,7 +2,8 @@
 /// bench_trajopt: time of the batched Dubins collocation solver per backend, after the
 /// seed's three figures: (1) one pair, runtime vs N; (2) ten pairs, average runtime vs N;
 /// (3) N = 200, runtime vs batch size. Also edges/s, Newton iterations per start, and the
-/// share of edges that converged. Wall-clock times of whole batch solves (steady clock),
+/// share of edges that converged; end-to-end latency percentiles of solve() on one batch
+/// (--latency-reps); for the CUDA backend the kernel's shape, registers and local memory. Wall-clock times of whole batch solves (steady clock),
 /// after one warm-up solve per configuration; medians over --reps repetitions.
 /// Pairs are seeded random (separation 0.5..20 rho, uniform headings), the same for every
 /// backend. Exit status: 0 ok, 2 bad usage.
@@ -91,6 +92,7 @@ struct Row {
   std::size_t batch = 0;
   double medianSeconds = 0, minSeconds = 0, maxSeconds = 0;
   double itersPerStart = 0, convergedShare = 0;
+  double packMs = -1, gpuMs = -1, unpackMs = -1;  // CUDA backend: last solve's parts
 };
 
 Row measure(gto::SteerBackend& be, const std::vector<gto::EdgeQuery>& qs, const std::vector<gto::DubinsCar>& cars,
@@ -108,6 +110,14 @@ Row measure(gto::SteerBackend& be, const std::vector<gto::EdgeQuery>& qs, const 
     res = be.solve(qs, cars, opt);
     t.push_back(std::chrono::duration<double>(Clock::now() - t0).count());
   }
+#ifdef GTO_HAVE_CUDA_BACKEND
+  if (auto* cu = dynamic_cast<gto::CudaBackend*>(&be)) {
+    const gto::CudaSolveTimings ct = cu->lastTimings();
+    row.packMs = ct.packMs;
+    row.gpuMs = ct.gpuMs;
+    row.unpackMs = ct.unpackMs;
+  }
+#endif
   row.medianSeconds = median(t);
   row.minSeconds = *std::min_element(t.begin(), t.end());
   row.maxSeconds = *std::max_element(t.begin(), t.end());
@@ -122,12 +132,45 @@ Row measure(gto::SteerBackend& be, const std::vector<gto::EdgeQuery>& qs, const 
   return row;
 }
 
+/// End-to-end latency of solve() calls (host -> device -> host for the GPU) on one batch.
+struct Latency {
+  std::string backend;
+  int intervals = 0;
+  std::size_t batch = 0;
+  int reps = 0;
+  double p50 = 0, p90 = 0, p99 = 0, max = 0;  // seconds
+};
+
+Latency measureLatency(gto::SteerBackend& be, const std::vector<gto::EdgeQuery>& qs,
+                       const std::vector<gto::DubinsCar>& cars, const gto::SolveOptions& opt, int reps) {
+  Latency l;
+  l.backend = be.name();
+  l.intervals = opt.intervals;
+  l.batch = qs.size();
+  l.reps = reps;
+  be.solve(qs, cars, opt);
+  std::vector<double> t;
+  for (int r = 0; r < reps; ++r) {
+    const auto t0 = Clock::now();
+    be.solve(qs, cars, opt);
+    t.push_back(std::chrono::duration<double>(Clock::now() - t0).count());
+  }
+  std::sort(t.begin(), t.end());
+  auto pct = [&](double p) { return t[std::min(t.size() - 1, std::size_t(p * double(t.size() - 1) + 0.5))]; };
+  l.p50 = pct(0.5);
+  l.p90 = pct(0.9);
+  l.p99 = pct(0.99);
+  l.max = t.back();
+  return l;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) try {
   std::string ns = "8,16,32,64,128,256,512,1024", batches = "1,10,100,1000", backends = "serial,parallel";
   std::string json, label, precision = "double";
   int reps = 5, starts = gto::kMaxStarts, batchN = 200, pairsFig2 = 10;
+  int latencyBatch = 1000, latencyN = 32, latencyReps = 0;
   unsigned seed = 1, threads = 0;
   po::options_description desc(
       "bench_trajopt: runtime of the batched Dubins collocation solver per backend (the seed's figures 1-3).\n"
@@ -145,6 +188,10 @@ int main(int argc, char** argv) try {
       ("reps", po::value(&reps)->default_value(reps), "timed repetitions per configuration (median reported)")
       ("seed", po::value(&seed)->default_value(seed), "seed of the random pairs")
       ("threads", po::value(&threads)->default_value(0), "threads of the parallel backend (0: all cores)")
+      ("latency-reps", po::value(&latencyReps)->default_value(latencyReps),
+       "solve() calls timed for the latency percentiles (0: no latency run)")
+      ("latency-batch", po::value(&latencyBatch)->default_value(latencyBatch), "batch size of the latency run")
+      ("latency-intervals", po::value(&latencyN)->default_value(latencyN), "N of the latency run")
       ("json", po::value(&json), "write results to this JSON file")
       ("label", po::value(&label), "free text stored in the JSON (e.g. the commit)");
   po::variables_map vm;
@@ -164,6 +211,8 @@ int main(int argc, char** argv) try {
     const auto bList = parseList(batches, "batch size", 1, 100000000);
     if (reps < 1) throw UsageError{"--reps must be at least 1"};
     if (pairsFig2 < 1) throw UsageError{"--pairs must be at least 1"};
+    if (latencyReps < 0 || latencyBatch < 1 || latencyN < 2 || latencyN > gto::kMaxIntervals)
+      throw UsageError{"--latency-reps >= 0, --latency-batch >= 1 and --latency-intervals in 2..4096 needed"};
     if (precision != "double" && precision != "float") throw UsageError{"--precision must be double or float"};
     gto::SolveOptions opt;
     opt.starts = starts;
@@ -183,15 +232,20 @@ int main(int argc, char** argv) try {
       }
     }
     const std::vector<gto::DubinsCar> cars{{1.0, 1.0}};
-    const int maxBatch = *std::max_element(bList.begin(), bList.end());
+    const int maxBatch = std::max(*std::max_element(bList.begin(), bList.end()), latencyBatch);
     const auto pool = randomPairs(std::max(maxBatch, pairsFig2), seed, 1.0);
     std::vector<Row> rows;
+    std::vector<Latency> latencies;
+    nlohmann::json kernels = nlohmann::json::array();
+    std::string gpuName;
     std::printf("%-8s %-9s %6s %8s %12s %12s %10s %8s %6s\n", "figure", "backend", "N", "batch", "median[s]",
                 "per edge[ms]", "edges/s", "it/start", "conv");
     auto report = [&](const Row& r) {
-      std::printf("%-8s %-9s %6d %8zu %12.6f %12.4f %10.1f %8.1f %6.3f\n", r.figure.c_str(), r.backend.c_str(),
+      std::printf("%-8s %-9s %6d %8zu %12.6f %12.4f %10.1f %8.1f %6.3f", r.figure.c_str(), r.backend.c_str(),
                   r.intervals, r.batch, r.medianSeconds, 1e3 * r.medianSeconds / double(r.batch),
                   double(r.batch) / r.medianSeconds, r.itersPerStart, r.convergedShare);
+      if (r.gpuMs >= 0) std::printf("  pack %.2f gpu %.2f unpack %.2f ms", r.packMs, r.gpuMs, r.unpackMs);
+      std::printf("\n");
       std::fflush(stdout);
       rows.push_back(r);
     };
@@ -203,6 +257,35 @@ int main(int argc, char** argv) try {
       }
       opt.intervals = batchN;
       for (int b : bList) report(measure(*be, {pool.begin(), pool.begin() + b}, cars, opt, reps, "3"));
+      if (latencyReps > 0) {
+        gto::SolveOptions lo = opt;
+        lo.intervals = latencyN;
+        const Latency l = measureLatency(*be, {pool.begin(), pool.begin() + latencyBatch}, cars, lo, latencyReps);
+        std::printf("latency  %-9s %6d %8zu  p50 %.3f ms  p90 %.3f ms  p99 %.3f ms  max %.3f ms (%d calls)\n",
+                    l.backend.c_str(), l.intervals, l.batch, 1e3 * l.p50, 1e3 * l.p90, 1e3 * l.p99, 1e3 * l.max,
+                    l.reps);
+        latencies.push_back(l);
+      }
+#ifdef GTO_HAVE_CUDA_BACKEND
+      if (auto* cu = dynamic_cast<gto::CudaBackend*>(be.get())) {
+        gpuName = cu->deviceName();
+        std::vector<int> kn = nList;
+        kn.push_back(batchN);
+        std::sort(kn.begin(), kn.end());
+        kn.erase(std::unique(kn.begin(), kn.end()), kn.end());
+        for (int n : kn) {
+          gto::SolveOptions ko = opt;
+          ko.intervals = n;
+          const auto info = cu->kernelInfo(ko);
+          std::printf("kernel   N %5d: %3d threads, %8zu B workspace (%s), %2d blocks/SM, %3d registers, %zu B local\n",
+                      n, info.threads, info.workBytes, info.sharedWorkspace ? "shared" : "global", info.blocksPerSm,
+                      info.registers, info.localBytes);
+          kernels.push_back({{"intervals", n}, {"threads", info.threads}, {"workspace_bytes", info.workBytes},
+                             {"shared_workspace", info.sharedWorkspace}, {"blocks_per_sm", info.blocksPerSm},
+                             {"registers", info.registers}, {"local_bytes", info.localBytes}});
+        }
+      }
+#endif
     }
     if (!json.empty()) {
       nlohmann::json j;
@@ -217,12 +300,19 @@ int main(int argc, char** argv) try {
       j["precision"] = precision;
       j["reps"] = reps;
       j["seed"] = seed;
+      j["gpu"] = gpuName;
+      j["kernels"] = kernels;
+      for (const auto& l : latencies)
+        j["latency"].push_back({{"backend", l.backend}, {"intervals", l.intervals}, {"batch", l.batch},
+                                {"calls", l.reps}, {"p50_s", l.p50}, {"p90_s", l.p90}, {"p99_s", l.p99},
+                                {"max_s", l.max}});
       for (const auto& r : rows)
         j["rows"].push_back({{"figure", r.figure}, {"backend", r.backend}, {"intervals", r.intervals},
                              {"batch", r.batch}, {"median_s", r.medianSeconds}, {"min_s", r.minSeconds},
                              {"max_s", r.maxSeconds}, {"per_edge_ms", 1e3 * r.medianSeconds / double(r.batch)},
                              {"edges_per_s", double(r.batch) / r.medianSeconds},
-                             {"iterations_per_start", r.itersPerStart}, {"converged_share", r.convergedShare}});
+                             {"iterations_per_start", r.itersPerStart}, {"converged_share", r.convergedShare},
+                             {"pack_ms", r.packMs}, {"gpu_ms", r.gpuMs}, {"unpack_ms", r.unpackMs}});
       std::ofstream out(json);
       out << j.dump(2) << "\n";
       if (!out) {

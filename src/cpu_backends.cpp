@@ -92,6 +92,7 @@ std::vector<EdgeResult> CpuParallelBackend::solve(Span<const EdgeQuery> edges, S
   checkBatch(cars, opt);
   std::vector<EdgeResult> out(edges.size());
   if (edges.empty()) return out;
+  const std::lock_guard<std::mutex> turn(solveMutex_);
   // Small chunks from a shared counter: edges differ a lot in cost (iterations, starts).
   std::atomic<std::size_t> next{0};
   const std::size_t chunk = 4;

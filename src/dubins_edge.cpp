@@ -188,6 +188,18 @@ void userGuess(const Trajectory& g, const Normalized& p, int n, const std::vecto
 
 }  // namespace
 
+template <typename T>
+std::vector<T> edgeMeshScales(const SolveOptions& opt) {
+  std::vector<T> scale;
+  if (opt.intervalFractions.empty()) return scale;
+  double sum = 0;
+  for (double f : opt.intervalFractions) sum += f;
+  const int n = opt.intervals;
+  scale.resize(n);
+  for (int j = 0; j < n; ++j) scale[j] = T(opt.intervalFractions[j] * n / sum);
+  return scale;
+}
+
 int edgeStartCount(const EdgeQuery& q, const SolveOptions& opt) {
   if (q.guess != nullptr) return 1;
   return opt.starts + (opt.dubinsWarmStart ? 1 : 0);
@@ -209,17 +221,15 @@ void buildEdgeStart(const EdgeQuery& q, const DubinsCar& car, const SolveOptions
   nlp.hMin = T(std::max(0.5 * dist, 1e-4) / n);
   // Mesh: interval scales (summing to n) and the knots' time fractions.
   std::vector<T> frac(n + 1);
-  nlp.scale.clear();
+  nlp.scale = edgeMeshScales<T>(opt);
   if (opt.intervalFractions.empty()) {
     for (int i = 0; i <= n; ++i) frac[i] = T(i) / T(n);
   } else {
     double sum = 0;
     for (double f : opt.intervalFractions) sum += f;
     double acc = 0;
-    nlp.scale.resize(n);
     frac[0] = T(0);
     for (int j = 0; j < n; ++j) {
-      nlp.scale[j] = T(opt.intervalFractions[j] * n / sum);
       acc += opt.intervalFractions[j];
       frac[j + 1] = T(acc / sum);
     }
@@ -243,9 +253,11 @@ void buildEdgeStart(const EdgeQuery& q, const DubinsCar& car, const SolveOptions
 namespace {
 
 /// The multi-start loop and the conversion to physical units, for any start solver.
+/// build = false: the starts were solved elsewhere, so nlp only gets the mesh (n, scale)
+/// the conversion needs, not the initial guess.
 template <typename T, typename SolveStart>
 EdgeResult solveEdgeImpl(const EdgeQuery& q, Span<const DubinsCar> cars, const SolveOptions& opt,
-                         const SolveStart& solveStart) {
+                         const SolveStart& solveStart, bool build = true) {
   EdgeResult res;
   res.message = checkEdgeQuery(q, cars);
   if (!res.message.empty()) {
@@ -261,9 +273,14 @@ EdgeResult solveEdgeImpl(const EdgeQuery& q, Span<const DubinsCar> cars, const S
   DubinsSolveReport bestRep;
   bool haveBest = false;
   const int total = edgeStartCount(q, opt);
+  if (!build) {
+    nlp.n = n;
+    nlp.cost = opt.cost;
+    nlp.scale = edgeMeshScales<T>(opt);
+  }
   for (int s = 0; s < total; ++s) {
-    buildEdgeStart(q, car, opt, s, &nlp, &x);
-    const DubinsSolveReport rep = solveStart(nlp, x);
+    if (build) buildEdgeStart(q, car, opt, s, &nlp, &x);
+    const DubinsSolveReport rep = solveStart(s, nlp, x);
     res.totalIterations += rep.iterations;
     const bool conv = rep.status == EdgeStatus::kConverged;
     res.startsConverged += conv ? 1 : 0;
@@ -335,18 +352,33 @@ EdgeResult solveEdgeImpl(const EdgeQuery& q, Span<const DubinsCar> cars, const S
 template <typename T>
 EdgeResult solveDubinsEdge(const EdgeQuery& q, Span<const DubinsCar> cars, const SolveOptions& opt,
                            DubinsIpSolver<T>& solver) {
-  return solveEdgeImpl<T>(q, cars, opt, [&](const DubinsNlp<T>& nlp, DubinsPoint<T>& x) { return solver.solve(nlp, x); });
+  return solveEdgeImpl<T>(q, cars, opt,
+                          [&](int, const DubinsNlp<T>& nlp, DubinsPoint<T>& x) { return solver.solve(nlp, x); });
+}
+
+template <typename T>
+EdgeResult solveDubinsEdgeFrom(const EdgeQuery& q, Span<const DubinsCar> cars, const SolveOptions& opt,
+                               const IndexedStartSolver<T>& solveStart) {
+  return solveEdgeImpl<T>(q, cars, opt, solveStart, false);
 }
 
 EdgeResult solveDubinsEdgeWith(const EdgeQuery& q, Span<const DubinsCar> cars, const SolveOptions& opt,
                                const StartSolver& solveStart) {
-  return solveEdgeImpl<double>(q, cars, opt, solveStart);
+  return solveEdgeImpl<double>(q, cars, opt, [&](int, const DubinsNlp<double>& nlp, DubinsPoint<double>& x) {
+    return solveStart(nlp, x);
+  });
 }
 
+template std::vector<double> edgeMeshScales<double>(const SolveOptions&);
+template std::vector<float> edgeMeshScales<float>(const SolveOptions&);
 template void buildEdgeStart<double>(const EdgeQuery&, const DubinsCar&, const SolveOptions&, int, DubinsNlp<double>*,
                                      DubinsPoint<double>*);
 template void buildEdgeStart<float>(const EdgeQuery&, const DubinsCar&, const SolveOptions&, int, DubinsNlp<float>*,
                                     DubinsPoint<float>*);
+template EdgeResult solveDubinsEdgeFrom<double>(const EdgeQuery&, Span<const DubinsCar>, const SolveOptions&,
+                                                const IndexedStartSolver<double>&);
+template EdgeResult solveDubinsEdgeFrom<float>(const EdgeQuery&, Span<const DubinsCar>, const SolveOptions&,
+                                               const IndexedStartSolver<float>&);
 template EdgeResult solveDubinsEdge<double>(const EdgeQuery&, Span<const DubinsCar>, const SolveOptions&,
                                             DubinsIpSolver<double>&);
 template EdgeResult solveDubinsEdge<float>(const EdgeQuery&, Span<const DubinsCar>, const SolveOptions&,

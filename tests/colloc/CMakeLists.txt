@@ -1,5 +1,9 @@
 target_sources(gto_tests PRIVATE colloc_derivatives_test.cpp block_tridiag_test.cpp dubins_solver_test.cpp
-                                 initial_guess_test.cpp)
+                                 initial_guess_test.cpp block_solver_test.cpp)
+if(GTO_HAVE_CUDA)
+  target_sources(gto_tests PRIVATE cuda_backend_test.cpp)
+  target_link_libraries(gto_tests PRIVATE gputrajopt::cuda)
+endif()
 if(GTO_HAVE_IPOPT)
   target_sources(gto_tests PRIVATE ipopt_test.cpp)
 endif()

@@ -15,6 +15,9 @@ set(GTO_RESOURCE_CHECKS
   # matReduceOnePass<StaticOps> (names as cuda/matreduce.cu documents them). The runtime-
   # indexed (DynamicOps) and Eigen ones are baselines and may use local memory.
   "matreduce|cuda/matreduce.cu|StaticOps"
+  # The Dubins solver kernel, float and double; the double one is exempt for now (a 24-byte
+  # stack frame at 255 registers, declared in cuda/dubins_kernel.cu).
+  "dubins_kernel|cuda/dubins_kernel.cu|dubinsSolveKernel|dubinsSolveKernelId"
 )
 
 # Every target under `dir` (recursively) whose sources include `src` gets its compile

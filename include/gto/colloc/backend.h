@@ -54,7 +54,7 @@ class CpuParallelBackend final : public SteerBackend {
   const char* name() const override { return "parallel"; }
   /// Number of worker threads (the calling thread works too).
   unsigned threads() const { return static_cast<unsigned>(workers_.size()) + 1; }
-  /// Solves the batch on all threads.
+  /// Solves the batch on all threads; concurrent calls on one object take turns.
   std::vector<EdgeResult> solve(Span<const EdgeQuery> edges, Span<const DubinsCar> cars,
                                 const SolveOptions& opt) override;
 
@@ -63,6 +63,7 @@ class CpuParallelBackend final : public SteerBackend {
   void runJob(const std::function<void(unsigned)>& job);
 
   std::vector<std::thread> workers_;
+  std::mutex solveMutex_;  ///< one batch at a time: the pool has one job slot
   std::mutex mutex_;
   std::condition_variable wake_, done_;
   const std::function<void(unsigned)>* job_ = nullptr;

@@ -5,6 +5,7 @@
 
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "gto/colloc/dubins_solver.h"
 #include "gto/colloc/edge.h"
@@ -14,6 +15,14 @@ namespace gto {
 
 /// Empty if the query can be solved with cars; otherwise why not (for kBadInput).
 std::string checkEdgeQuery(const EdgeQuery& q, Span<const DubinsCar> cars);
+
+/// The interval scales of opt's mesh (scale_j = N f_j / sum f; they sum to N), as the
+/// NLP takes them; empty for the uniform mesh.
+template <typename T>
+std::vector<T> edgeMeshScales(const SolveOptions& opt);
+
+extern template std::vector<double> edgeMeshScales<double>(const SolveOptions&);
+extern template std::vector<float> edgeMeshScales<float>(const SolveOptions&);
 
 /// Number of starts solve functions try for q: 1 with a user guess, else K (+1 with the
 /// Dubins warm start).
@@ -38,6 +47,23 @@ using StartSolver = std::function<DubinsSolveReport(const DubinsNlp<double>&, Du
 /// selection of the best, same results format.
 EdgeResult solveDubinsEdgeWith(const EdgeQuery& q, Span<const DubinsCar> cars, const SolveOptions& opt,
                                const StartSolver& solveStart);
+
+/// A solver of start s (0 .. edgeStartCount - 1) of one edge in precision T that looks up
+/// where another device solved it: nlp carries only the mesh (n, cost, scale), and the
+/// final point goes into x.
+template <typename T>
+using IndexedStartSolver = std::function<DubinsSolveReport(int s, const DubinsNlp<T>&, DubinsPoint<T>&)>;
+
+/// solveDubinsEdge with starts solved elsewhere (the CUDA backend's results): same
+/// checks, same selection of the best start, same results format.
+template <typename T>
+EdgeResult solveDubinsEdgeFrom(const EdgeQuery& q, Span<const DubinsCar> cars, const SolveOptions& opt,
+                               const IndexedStartSolver<T>& solveStart);
+
+extern template EdgeResult solveDubinsEdgeFrom<double>(const EdgeQuery&, Span<const DubinsCar>, const SolveOptions&,
+                                                       const IndexedStartSolver<double>&);
+extern template EdgeResult solveDubinsEdgeFrom<float>(const EdgeQuery&, Span<const DubinsCar>, const SolveOptions&,
+                                                      const IndexedStartSolver<float>&);
 
 /// Solves one edge on the calling thread with solver's workspace (options as validated).
 template <typename T>

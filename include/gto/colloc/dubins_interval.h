@@ -155,7 +155,7 @@ GTO_HD_INLINE void dubinsIntervalCost(bool chord, const Vector<T, kDubinsLocalVa
   const T dx = z.template ve<4>() - z.template ve<0>(), dy = z.template ve<5>() - z.template ve<1>();
   const T eps = T(kDubinsChordEps);
   const T r2 = dx * dx + dy * dy + eps * eps;
-  const T r = std::sqrt(r2);
+  const T r = gto::sqrt(r2);
   out.f = r;
   out.grad.template ve<0>() = -dx / r;
   out.grad.template ve<1>() = -dy / r;

@@ -98,8 +98,10 @@ struct SolveOptions {
   int maxIterations = 200;          ///< Newton iterations per start
   /// Tolerances on the normalized problem (lengths in units of rho): overall (scaled as
   /// Ipopt does), primal feasibility, dual feasibility, complementarity. Floats are
-  /// clamped to at least kFloatTolFloor.
-  double tol = 1e-8;
+  /// clamped to at least kFloatTolFloor. The overall 1e-9 (not Ipopt's 1e-8) puts the
+  /// final complementarity so low that costs are determined to about 1e-12: at 1e-8 runs
+  /// that differ only in rounding (CPU and GPU) stop one iteration apart, 1e-8 apart in cost.
+  double tol = 1e-9;
   double primalTol = 1e-9;  ///< max |defect| / rho
   double dualTol = 1e-6;    ///< max |gradient of the Lagrangian| (unscaled)
   double complTol = 1e-6;   ///< max |complementarity|

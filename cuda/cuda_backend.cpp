@@ -1,0 +1,371 @@
+// CudaBackend: packs each chunk of edges into pinned buffers (one problem per start, the
+// same starts the CPU backends build), ships it, runs one block per start and turns the
+// results into EdgeResults with the CPU backends' own selection code (solveDubinsEdgeFrom).
+// Two pipeline slots with their own stream and buffers: the host packs chunk i + 1 and
+// unpacks chunk i - 1 while the GPU solves chunk i.
+#include "cuda/cuda_backend.h"
+
+#include <cuda_runtime_api.h>
+
+#include <algorithm>
+#include <chrono>
+#include <exception>
+#include <mutex>
+#include <cstring>
+#include <limits>
+#include <thread>
+#include <utility>
+
+#include "cuda/cuda_check.h"
+#include "cuda/dubins_kernel.h"
+#include "gto/colloc/dubins_edge.h"
+
+namespace gto {
+
+namespace {
+
+std::size_t alignUp(std::size_t v) { return (v + 255) / 256 * 256; }
+
+/// Memory that only grows, freed with its owner: device memory (pinned = false) or
+/// page-locked host memory for asynchronous copies (pinned = true).
+template <bool kPinned>
+class GrowBuffer {
+ public:
+  GrowBuffer() = default;
+  GrowBuffer(const GrowBuffer&) = delete;
+  GrowBuffer& operator=(const GrowBuffer&) = delete;
+  ~GrowBuffer() {
+    if (p_ == nullptr) return;
+    if (kPinned)
+      GTO_CUDA_CHECK_NOTHROW(cudaFreeHost(p_));
+    else
+      GTO_CUDA_CHECK_NOTHROW(cudaFree(p_));
+  }
+  void reserve(std::size_t bytes) {
+    if (bytes <= bytes_) return;
+    if (p_ != nullptr) {
+      if (kPinned)
+        GTO_CUDA_CHECK(cudaFreeHost(p_));
+      else
+        GTO_CUDA_CHECK(cudaFree(p_));
+    }
+    p_ = nullptr;
+    bytes_ = 0;
+    if (kPinned)
+      GTO_CUDA_CHECK(cudaMallocHost(&p_, bytes));
+    else
+      GTO_CUDA_CHECK(cudaMalloc(&p_, bytes));
+    bytes_ = bytes;
+  }
+  unsigned char* data() const { return static_cast<unsigned char*>(p_); }
+
+ private:
+  void* p_ = nullptr;
+  std::size_t bytes_ = 0;
+};
+using DeviceBuffer = GrowBuffer<false>;
+using PinnedBuffer = GrowBuffer<true>;
+
+/// One pipeline stage: a stream, its buffers and the chunk in flight on it.
+struct Slot {
+  cudaStream_t stream = nullptr;
+  cudaEvent_t done = nullptr;
+  cudaEvent_t begin = nullptr;  // timed: from the upload to the download's end
+  PinnedBuffer hIn, hOut;
+  DeviceBuffer dIn, dOut, dWork;
+  std::size_t edgeBegin = 0, edgeEnd = 0;
+  std::vector<std::size_t> first;  // first problem of each edge of the chunk (npos: bad)
+  int count = 0;
+  bool busy = false;
+};
+
+constexpr std::size_t kNoProblem = std::numeric_limits<std::size_t>::max();
+
+/// f(i) for i in [begin, end) on up to all cores in contiguous ranges; small ranges stay
+/// on the calling thread (starting threads costs more than they save there).
+template <typename F>
+void parallelFor(std::size_t begin, std::size_t end, const F& f) {
+  const std::size_t count = end - begin, minPerThread = 64;
+  const std::size_t hw = std::max(1u, std::thread::hardware_concurrency());
+  const std::size_t threads = std::min(hw, count / minPerThread);
+  if (threads <= 1) {
+    for (std::size_t i = begin; i < end; ++i) f(i);
+    return;
+  }
+  std::vector<std::thread> pool;
+  std::exception_ptr error;
+  std::mutex errorMutex;
+  for (std::size_t t = 0; t < threads; ++t) {
+    const std::size_t b = begin + count * t / threads, e = begin + count * (t + 1) / threads;
+    pool.emplace_back([&, b, e] {
+      try {
+        for (std::size_t i = b; i < e; ++i) f(i);
+      } catch (...) {
+        const std::lock_guard<std::mutex> lock(errorMutex);
+        if (!error) error = std::current_exception();
+      }
+    });
+  }
+  for (auto& th : pool) th.join();
+  if (error) std::rethrow_exception(error);
+}
+
+double msSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+/// Byte offsets of a chunk of `count` problems in the in and out buffers.
+template <typename T>
+struct ChunkLayout {
+  std::size_t problems = 0, wIn = 0, inBytes = 0;  // in: problems, then knots
+  std::size_t wOut = 0, results = 0, outBytes = 0;  // out: knots, then results
+  ChunkLayout(std::size_t count, int n) {
+    const std::size_t knots = count * std::size_t(n + 1) * sizeof(Vector<T, 4>);
+    wIn = alignUp(count * sizeof(cuda::DubinsKernelProblem<T>));
+    inBytes = alignUp(wIn + knots);
+    results = alignUp(knots);
+    outBytes = alignUp(results + count * sizeof(DubinsBlockResult<T>));
+  }
+};
+
+}  // namespace
+
+struct CudaBackend::Impl {
+  int device = 0;
+  std::string name;
+  std::size_t totalMem = 0;
+  Slot slots[2];
+  DeviceBuffer dScale;
+  CudaSolveTimings timings;
+
+  ~Impl() {
+    for (Slot& s : slots) {
+      if (s.stream != nullptr) {
+        GTO_CUDA_CHECK_NOTHROW(cudaStreamSynchronize(s.stream));
+        GTO_CUDA_CHECK_NOTHROW(cudaStreamDestroy(s.stream));
+      }
+      if (s.done != nullptr) GTO_CUDA_CHECK_NOTHROW(cudaEventDestroy(s.done));
+      if (s.begin != nullptr) GTO_CUDA_CHECK_NOTHROW(cudaEventDestroy(s.begin));
+    }
+  }
+
+  template <typename T>
+  void solve(Span<const EdgeQuery> edges, Span<const DubinsCar> cars, const SolveOptions& opt,
+             std::size_t chunkStarts, EdgeResult* out);
+};
+
+int CudaBackend::deviceCount() {
+  int count = 0;
+  if (cudaGetDeviceCount(&count) != cudaSuccess) {
+    (void)cudaGetLastError();  // clear the error: "no device" is an answer here
+    return 0;
+  }
+  return count;
+}
+
+CudaBackend::CudaBackend(int device) : impl_(std::make_unique<Impl>()) {
+  int count = 0;
+  const cudaError_t st = cudaGetDeviceCount(&count);
+  if (st != cudaSuccess) {
+    (void)cudaGetLastError();
+    throw CudaUnavailable(std::string("CUDA backend: no usable CUDA device (") + cudaGetErrorName(st) + ": " +
+                          cudaGetErrorString(st) + ")");
+  }
+  if (device < 0 || device >= count)
+    throw CudaUnavailable("CUDA backend: device " + std::to_string(device) + " requested, " +
+                          std::to_string(count) + " present");
+  impl_->device = device;
+  GTO_CUDA_CHECK(cudaSetDevice(device));
+  cudaDeviceProp prop;
+  GTO_CUDA_CHECK(cudaGetDeviceProperties(&prop, device));
+  impl_->name = prop.name;
+  impl_->totalMem = prop.totalGlobalMem;
+  for (Slot& s : impl_->slots) {
+    GTO_CUDA_CHECK(cudaStreamCreateWithFlags(&s.stream, cudaStreamNonBlocking));
+    GTO_CUDA_CHECK(cudaEventCreate(&s.done));
+    GTO_CUDA_CHECK(cudaEventCreate(&s.begin));
+  }
+}
+
+CudaBackend::~CudaBackend() = default;
+
+std::string CudaBackend::deviceName() const { return impl_->name; }
+
+CudaKernelInfo CudaBackend::kernelInfo(const SolveOptions& opt) {
+  validateSolveOptions(opt);
+  const std::lock_guard<std::mutex> turn(mutex_);
+  GTO_CUDA_CHECK(cudaSetDevice(impl_->device));
+  const bool isFloat = opt.precision == Precision::kFloat;
+  const cuda::DubinsKernelShape s =
+      isFloat ? cuda::dubinsKernelShape<float>(opt.intervals, dubinsBlockOptions<float>(opt).filterCap)
+              : cuda::dubinsKernelShape<double>(opt.intervals, dubinsBlockOptions<double>(opt).filterCap);
+  CudaKernelInfo info;
+  info.threads = s.threads;
+  info.workBytes = s.workBytes;
+  info.sharedWorkspace = s.shared;
+  info.blocksPerSm = s.blocksPerSm;
+  info.registers = s.registers;
+  info.localBytes = s.localBytes;
+  return info;
+}
+
+std::vector<EdgeResult> CudaBackend::solve(Span<const EdgeQuery> edges, Span<const DubinsCar> cars,
+                                           const SolveOptions& opt) {
+  validateSolveOptions(opt);
+  if (cars.empty()) throw std::invalid_argument("the car table is empty");
+  std::vector<EdgeResult> out(edges.size());
+  if (edges.empty()) return out;
+  const std::lock_guard<std::mutex> turn(mutex_);
+  GTO_CUDA_CHECK(cudaSetDevice(impl_->device));
+  if (opt.precision == Precision::kFloat)
+    impl_->solve<float>(edges, cars, opt, chunkStarts_, out.data());
+  else
+    impl_->solve<double>(edges, cars, opt, chunkStarts_, out.data());
+  return out;
+}
+
+CudaSolveTimings CudaBackend::lastTimings() {
+  const std::lock_guard<std::mutex> turn(mutex_);
+  return impl_->timings;
+}
+
+std::future<std::vector<EdgeResult>> CudaBackend::submit(std::vector<EdgeQuery> edges, std::vector<DubinsCar> cars,
+                                                         SolveOptions opt) {
+  return std::async(std::launch::async,
+                    [this, e = std::move(edges), c = std::move(cars), o = std::move(opt)] { return solve(e, c, o); });
+}
+
+template <typename T>
+void CudaBackend::Impl::solve(Span<const EdgeQuery> edges, Span<const DubinsCar> cars, const SolveOptions& opt,
+                              std::size_t chunkStarts, EdgeResult* out) {
+  // A call that threw may have left chunks in flight: wait for them and drop them.
+  for (Slot& slot : slots) {
+    if (!slot.busy) continue;
+    slot.busy = false;
+    GTO_CUDA_CHECK(cudaStreamSynchronize(slot.stream));
+  }
+  const int n = opt.intervals;
+  const DubinsBlockOptions<T> bopt = dubinsBlockOptions<T>(opt);
+  const cuda::DubinsKernelShape shape = cuda::dubinsKernelShape<T>(n, bopt.filterCap);
+  // Chunks of at most ~256 MB of buffers (or what was asked), whole edges each.
+  const ChunkLayout<T> one(1, n);
+  if (chunkStarts == 0)
+    chunkStarts = std::clamp<std::size_t>((std::size_t(256) << 20) / (one.inBytes + one.outBytes), kMaxStarts,
+                                          std::size_t(1) << 18);
+  chunkStarts = std::max<std::size_t>(chunkStarts, kMaxStarts + 1);
+  int dev = 0, sms = 0;
+  GTO_CUDA_CHECK(cudaGetDevice(&dev));
+  GTO_CUDA_CHECK(cudaDeviceGetAttribute(&sms, cudaDevAttrMultiProcessorCount, dev));
+  const std::size_t resident = std::size_t(sms) * std::size_t(std::max(1, shape.blocksPerSm));
+
+  // The mesh is the same for every edge.
+  const T* scaleDev = nullptr;
+  const std::vector<T> scale = edgeMeshScales<T>(opt);
+  if (!scale.empty()) {
+    dScale.reserve(scale.size() * sizeof(T));
+    GTO_CUDA_CHECK(cudaMemcpy(dScale.data(), scale.data(), scale.size() * sizeof(T), cudaMemcpyHostToDevice));
+    scaleDev = reinterpret_cast<const T*>(dScale.data());
+  }
+
+  timings = CudaSolveTimings();
+  auto finish = [&](Slot& slot) {
+    if (!slot.busy) return;
+    GTO_CUDA_CHECK(cudaEventSynchronize(slot.done));
+    slot.busy = false;
+    float gpuMs = 0;
+    if (slot.count > 0) GTO_CUDA_CHECK(cudaEventElapsedTime(&gpuMs, slot.begin, slot.done));
+    timings.gpuMs += gpuMs;
+    const auto t0 = std::chrono::steady_clock::now();
+    const ChunkLayout<T> lay(std::size_t(slot.count), n);
+    const auto* wOut = reinterpret_cast<const Vector<T, 4>*>(slot.hOut.data() + lay.wOut);
+    const auto* res = reinterpret_cast<const DubinsBlockResult<T>*>(slot.hOut.data() + lay.results);
+    parallelFor(slot.edgeBegin, slot.edgeEnd, [&](std::size_t i) {
+      const std::size_t first = slot.first[i - slot.edgeBegin];
+      out[i] = solveDubinsEdgeFrom<T>(edges[i], cars, opt, [&](int s, const DubinsNlp<T>&, DubinsPoint<T>& xs) {
+        const std::size_t p = first + std::size_t(s);
+        xs.w.assign(wOut + p * std::size_t(n + 1), wOut + (p + 1) * std::size_t(n + 1));
+        xs.h = res[p].h;
+        return dubinsReport(res[p]);
+      });
+    });
+    timings.unpackMs += msSince(t0);
+  };
+
+  std::size_t e = 0;
+  for (int c = 0; e < edges.size(); ++c) {
+    Slot& slot = slots[c % 2];
+    finish(slot);  // the chunk before last: its buffers are free again
+    const auto tPack = std::chrono::steady_clock::now();
+    // Which edges fit.
+    std::size_t count = 0, end = e;
+    slot.first.clear();
+    while (end < edges.size()) {
+      const EdgeQuery& q = edges[end];
+      const bool good = checkEdgeQuery(q, cars).empty();
+      const std::size_t starts = good ? std::size_t(edgeStartCount(q, opt)) : 0;
+      if (count + starts > chunkStarts) break;
+      slot.first.push_back(good ? count : kNoProblem);
+      count += starts;
+      ++end;
+    }
+    const ChunkLayout<T> lay(count, n);
+    slot.hIn.reserve(lay.inBytes);
+    slot.hOut.reserve(lay.outBytes);
+    slot.dIn.reserve(lay.inBytes);
+    slot.dOut.reserve(lay.outBytes);
+    auto* prob = reinterpret_cast<cuda::DubinsKernelProblem<T>*>(slot.hIn.data() + lay.problems);
+    auto* wIn = reinterpret_cast<Vector<T, 4>*>(slot.hIn.data() + lay.wIn);
+    parallelFor(e, end, [&](std::size_t i) {
+      const std::size_t first = slot.first[i - e];
+      if (first == kNoProblem) return;
+      const EdgeQuery& q = edges[i];
+      const int starts = edgeStartCount(q, opt);
+      DubinsNlp<T> nlp;
+      DubinsPoint<T> x;
+      for (int s = 0; s < starts; ++s) {
+        buildEdgeStart(q, cars[q.car], opt, s, &nlp, &x);
+        cuda::DubinsKernelProblem<T>& pr = prob[first + std::size_t(s)];
+        pr.start = nlp.start;
+        pr.goal = nlp.goal;
+        pr.hMin = nlp.hMin;
+        pr.h0 = x.h;
+        std::copy(x.w.begin(), x.w.end(), wIn + (first + std::size_t(s)) * std::size_t(n + 1));
+      }
+    });
+    timings.packMs += msSince(tPack);
+    slot.edgeBegin = e;
+    slot.edgeEnd = end;
+    slot.count = int(count);
+    e = end;
+    if (count == 0) {  // only bad edges: nothing to ship
+      slot.busy = true;
+      GTO_CUDA_CHECK(cudaEventRecord(slot.done, slot.stream));
+      continue;
+    }
+    cuda::DubinsKernelArgs<T> a;
+    a.n = n;
+    a.count = int(count);
+    a.cost = opt.cost;
+    a.opt = bopt;
+    a.scale = scaleDev;
+    a.problems = reinterpret_cast<const cuda::DubinsKernelProblem<T>*>(slot.dIn.data() + lay.problems);
+    a.wIn = reinterpret_cast<const Vector<T, 4>*>(slot.dIn.data() + lay.wIn);
+    a.wOut = reinterpret_cast<Vector<T, 4>*>(slot.dOut.data() + lay.wOut);
+    a.results = reinterpret_cast<DubinsBlockResult<T>*>(slot.dOut.data() + lay.results);
+    if (!shape.shared) {
+      slot.dWork.reserve(std::min(resident, count) * shape.workBytes);
+      a.globalWork = slot.dWork.data();
+      a.slotBytes = shape.workBytes;
+    }
+    GTO_CUDA_CHECK(cudaEventRecord(slot.begin, slot.stream));
+    GTO_CUDA_CHECK(cudaMemcpyAsync(slot.dIn.data(), slot.hIn.data(), lay.inBytes, cudaMemcpyHostToDevice, slot.stream));
+    cuda::launchDubinsKernel<T>(a, shape, slot.stream);
+    GTO_CUDA_CHECK(cudaMemcpyAsync(slot.hOut.data(), slot.dOut.data(), lay.outBytes, cudaMemcpyDeviceToHost, slot.stream));
+    GTO_CUDA_CHECK(cudaEventRecord(slot.done, slot.stream));
+    slot.busy = true;
+  }
+  finish(slots[0]);
+  finish(slots[1]);
+}
+
+}  // namespace gto

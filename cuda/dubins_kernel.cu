@@ -1,0 +1,86 @@
+// The Dubins solver kernel: one block per start, thread j on interval j (and j + T, ...),
+// the algorithm of colloc/dubins_block_solver.h phase for phase. Instantiated for float and
+// double here only.
+#include "cuda/dubins_kernel.h"
+
+#include "cuda/block_exec_cuda.cuh"
+#include "cuda/cuda_check.h"
+
+namespace gto::cuda {
+
+namespace {
+
+/// At most 256 threads (dubinsBlockThreads' cap) and one block per SM at least: lets ptxas
+/// budget 255 registers a thread (with only the first bound it capped float at 128 and
+/// spilled). Float: 238 registers, no stack frame. Double: 255 registers and a 24-byte stack
+/// frame (36 bytes of spill stores) as of this commit: exempt in tests/resources until the
+/// evaluation phase needs fewer registers (the resources ctest lists it as exempt).
+template <typename T>
+__global__ void __launch_bounds__(256, 1) dubinsSolveKernel(const DubinsKernelArgs<T> a) {
+  extern __shared__ __align__(16) unsigned char smem[];
+  unsigned char* base = a.globalWork != nullptr ? a.globalWork + blockIdx.x * a.slotBytes : smem;
+  DubinsBlockWork<T> wk;
+  DubinsBlockWork<T>::layout(base, a.n, int(blockDim.x), a.opt.filterCap, &wk);
+  const CudaBlockExec ex;
+  const int n = a.n;
+  for (int p = int(blockIdx.x); p < a.count; p += int(gridDim.x)) {
+    const Vector<T, 4>* win = a.wIn + std::size_t(p) * (n + 1);
+    ex.forEach(n + 1, [&](int k) { wk.w[k] = win[k]; });
+    DubinsBlockProblem<T> prob;
+    prob.n = n;
+    prob.start = a.problems[p].start;
+    prob.goal = a.problems[p].goal;
+    prob.hMin = a.problems[p].hMin;
+    prob.cost = a.cost;
+    prob.scale = a.scale;
+    DubinsBlockSolver<T, CudaBlockExec> solver(ex, prob, a.opt, wk);
+    const DubinsBlockResult<T> res = solver.solve(a.problems[p].h0);
+    Vector<T, 4>* wout = a.wOut + std::size_t(p) * (n + 1);
+    ex.forEach(n + 1, [&](int k) { wout[k] = wk.w[k]; });
+    if (threadIdx.x == 0) a.results[p] = res;
+  }
+}
+
+}  // namespace
+
+template <typename T>
+DubinsKernelShape dubinsKernelShape(int n, int filterCap) {
+  DubinsKernelShape s;
+  s.threads = dubinsBlockThreads(n);
+  s.workBytes = DubinsBlockWork<T>::layout(nullptr, n, s.threads, filterCap, nullptr);
+  int dev = 0, optin = 0;
+  GTO_CUDA_CHECK(cudaGetDevice(&dev));
+  GTO_CUDA_CHECK(cudaDeviceGetAttribute(&optin, cudaDevAttrMaxSharedMemoryPerBlockOptin, dev));
+  cudaFuncAttributes attr;
+  GTO_CUDA_CHECK(cudaFuncGetAttributes(&attr, dubinsSolveKernel<T>));
+  s.registers = attr.numRegs;
+  s.localBytes = attr.localSizeBytes;
+  s.shared = s.workBytes + attr.sharedSizeBytes <= std::size_t(optin);
+  const std::size_t dyn = s.shared ? s.workBytes : 0;
+  if (s.shared)
+    GTO_CUDA_CHECK(cudaFuncSetAttribute(dubinsSolveKernel<T>, cudaFuncAttributeMaxDynamicSharedMemorySize, int(dyn)));
+  GTO_CUDA_CHECK(cudaOccupancyMaxActiveBlocksPerMultiprocessor(&s.blocksPerSm, dubinsSolveKernel<T>, s.threads, dyn));
+  return s;
+}
+
+template <typename T>
+void launchDubinsKernel(const DubinsKernelArgs<T>& a, const DubinsKernelShape& shape, cudaStream_t stream) {
+  if (a.count <= 0) return;
+  int grid = a.count;
+  if (!shape.shared) {
+    int dev = 0, sms = 0;
+    GTO_CUDA_CHECK(cudaGetDevice(&dev));
+    GTO_CUDA_CHECK(cudaDeviceGetAttribute(&sms, cudaDevAttrMultiProcessorCount, dev));
+    const int resident = sms * (shape.blocksPerSm > 0 ? shape.blocksPerSm : 1);
+    grid = a.count < resident ? a.count : resident;
+  }
+  dubinsSolveKernel<T><<<grid, shape.threads, shape.shared ? shape.workBytes : 0, stream>>>(a);
+  GTO_CUDA_CHECK(cudaGetLastError());
+}
+
+template DubinsKernelShape dubinsKernelShape<double>(int, int);
+template DubinsKernelShape dubinsKernelShape<float>(int, int);
+template void launchDubinsKernel<double>(const DubinsKernelArgs<double>&, const DubinsKernelShape&, cudaStream_t);
+template void launchDubinsKernel<float>(const DubinsKernelArgs<float>&, const DubinsKernelShape&, cudaStream_t);
+
+}  // namespace gto::cuda

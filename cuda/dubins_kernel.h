@@ -1,0 +1,59 @@
+/// @file
+/// The Dubins solver kernel's launch interface (internal to cuda/): one thread block per
+/// start, the phased solver of colloc/dubins_block_solver.h run by CudaBlockExec.
+#pragma once
+
+#include <cuda_runtime_api.h>
+
+#include <cstddef>
+
+#include "gto/colloc/dubins_block_solver.h"
+
+namespace gto::cuda {
+
+/// One start as the kernel reads it (normalized units).
+template <typename T>
+struct DubinsKernelProblem {
+  Vector<T, 3> start;  ///< start pose
+  Vector<T, 3> goal;   ///< goal pose
+  T hMin;              ///< bound of the interval length
+  T h0;                ///< initial interval length
+};
+
+/// Arguments of one launch; device pointers.
+template <typename T>
+struct DubinsKernelArgs {
+  int n = 0;                                   ///< intervals
+  int count = 0;                               ///< problems (starts) in this launch
+  CostKind cost = CostKind::kPathLength;       ///< objective
+  DubinsBlockOptions<T> opt;                   ///< stopping rules
+  const T* scale = nullptr;                    ///< n interval scales or null
+  const DubinsKernelProblem<T>* problems = nullptr;  ///< count problems
+  const Vector<T, 4>* wIn = nullptr;           ///< count * (n + 1) initial knots
+  Vector<T, 4>* wOut = nullptr;                ///< count * (n + 1) final knots
+  DubinsBlockResult<T>* results = nullptr;     ///< count results
+  unsigned char* globalWork = nullptr;         ///< null: workspace in shared memory
+  std::size_t slotBytes = 0;                   ///< workspace bytes per block
+};
+
+/// How a launch for (T, n, filterCap) is shaped on the current device.
+struct DubinsKernelShape {
+  int threads = 0;              ///< threads per block
+  std::size_t workBytes = 0;    ///< workspace bytes per block
+  bool shared = false;          ///< workspace in dynamic shared memory (else global)
+  int blocksPerSm = 0;          ///< resident blocks per SM for this shape
+  int registers = 0;            ///< registers per thread of the kernel
+  std::size_t localBytes = 0;   ///< local memory (stack, spills) per thread
+};
+
+/// The shape of launches for n intervals on the current device (sets the kernel's shared
+/// memory attribute when the workspace fits).
+template <typename T>
+DubinsKernelShape dubinsKernelShape(int n, int filterCap);
+
+/// Launches the kernel for a.count problems on stream with shape (grid chosen here:
+/// one block per problem with shared workspace, resident blocks otherwise).
+template <typename T>
+void launchDubinsKernel(const DubinsKernelArgs<T>& a, const DubinsKernelShape& shape, cudaStream_t stream);
+
+}  // namespace gto::cuda

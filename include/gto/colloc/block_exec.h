@@ -1,0 +1,81 @@
+/// @file
+/// Block-level execution for the phased solvers: the CPU block runner of DESIGN.md
+/// ("Kernels that CI can test without a GPU").
+///
+/// A phased algorithm is written against an Exec with four operations, each a phase
+/// followed by a barrier:
+///   forEach(count, f)          f(k) for k = 0..count-1; thread t takes k = t, t+T, ...
+///   reduce(count, init, partial, item, comb)
+///                              every thread folds its items into one partial, the partials
+///                              land in partial[t * W ..]; every thread then folds partial[0],
+///                              partial[1], ... in that order, so the result (returned to all)
+///                              is the same on the GPU and here, bit for bit up to FMA
+///   single(f)                  f once (thread 0), e.g. a write to shared state
+///   threads()                  T, the block size the reductions are ordered by
+/// Control flow between phases depends only on reduction results, so it is uniform across
+/// the block. The CUDA twin (cuda/block_exec_cuda.cuh) runs the same phases with
+/// __syncthreads() between them.
+#pragma once
+
+#include "gto/config.h"
+#include "gto/linalg/core.h"
+
+namespace gto {
+
+/// Runs a block's phases on one CPU thread: phase k for threads 0..T-1, then phase k+1.
+class CpuBlockExec {
+ public:
+  /// T = threads, the thread count the CUDA kernel launches the same algorithm with.
+  /// reversed: threads run T-1 down to 0 within each phase (a test of the phases: a result
+  /// that changes means one item read what another wrote in the same phase, a race on the
+  /// GPU); reductions still fold the partials in thread order, so results must not change.
+  explicit CpuBlockExec(int threads, bool reversed = false) : threads_(threads), reversed_(reversed) {}
+  /// T.
+  int threads() const { return threads_; }
+  /// f(k) for every k < count, in the kernel's thread-major order.
+  template <typename F>
+  void forEach(int count, F&& f) const {
+    for (int i = 0; i < threads_; ++i) {
+      const int t = reversed_ ? threads_ - 1 - i : i;
+      for (int k = t; k < count; k += threads_) f(k);
+    }
+  }
+  /// Fold of item(k) over k < count with comb(acc, v), ordered as in the kernel; partial
+  /// holds threads() * W scalars of workspace.
+  template <typename T, int W, typename Item, typename Comb>
+  Vector<T, W> reduce(int count, const Vector<T, W>& init, T* partial, Item&& item, Comb&& comb) const {
+    for (int i = 0; i < threads_; ++i) {
+      const int t = reversed_ ? threads_ - 1 - i : i;
+      Vector<T, W> acc = init;
+      for (int k = t; k < count; k += threads_) comb(acc, item(k));
+      for (int c = 0; c < W; ++c) partial[t * W + c] = acc[c];
+    }
+    return foldPartials<T, W>(threads_, partial, comb);
+  }
+  /// f once.
+  template <typename F>
+  void single(F&& f) const {
+    f();
+  }
+
+  /// The common fold of the partials, partial[0] first (CPU and GPU share it).
+  template <typename T, int W, typename Comb>
+  GTO_HD static Vector<T, W> foldPartials(int threads, const T* partial, Comb&& comb) {
+    Vector<T, W> res;
+    GTO_UNROLL
+    for (int i = 0; i < W; ++i) res[i] = partial[i];
+    for (int t = 1; t < threads; ++t) {
+      Vector<T, W> v;
+      GTO_UNROLL
+      for (int i = 0; i < W; ++i) v[i] = partial[t * W + i];
+      comb(res, v);
+    }
+    return res;
+  }
+
+ private:
+  int threads_;
+  bool reversed_;
+};
+
+}  // namespace gto

@@ -1,0 +1,1031 @@
+/// @file
+/// The Dubins interior-point solver as block-parallel phases: the one algorithm that the
+/// CPU backends run through CpuBlockExec and the CUDA kernel runs with one thread block
+/// per start (see colloc/block_exec.h and ../shared/DESIGN.md).
+///
+/// The NLP (normalized units: speed 1, turning radius 1, start at the origin):
+///   min  f = N h  (path length)  or  sum_j |p_{j+1} - p_j|  (chord length)
+///   s.t. c_j(w_j, w_{j+1}, h) = 0, j = 0..N-1        (midpoint defects, dubins_interval.h)
+///        -1 <= u_j <= 1, j = 0..N                     (turn rate at every knot; u is linear
+///                                                      in between, so bounded everywhere)
+///        h >= h_min,  (x, y, theta) at knots 0 and N fixed to start and goal.
+/// The method follows Waechter & Biegler's Ipopt (Math. Prog. 106, 2006): log barrier on
+/// the bounds, primal-dual bound multipliers, Fiacco-McCormick barrier updates, fraction
+/// to the boundary, exact Hessians, a filter line search with a second-order correction.
+/// Instead of inertia from a symmetric indefinite factorization, the Hessian
+/// regularization is driven by the inertia-free curvature test of Chiang & Zavala
+/// (Comput. Optim. Appl. 2016): d^T (W + Sigma + delta I) d >= kappa d^T d, evaluated
+/// from the solution and the right-hand side (d^T W d = d^T r_d - lambda^T (r_c + dc lambda)),
+/// so no copy of the matrix survives the factorization.
+///
+/// The KKT matrix is ordered knot by knot, block k = (lambda_{k-1}, x_k, y_k, theta_k, u_k),
+/// block tridiagonal (7 x 7 blocks) with a border for h. It is factored by block cyclic
+/// reduction (Heller, SIAM J. Numer. Anal. 13, 1976): at stride s every block k = s, 3s, ...
+/// is eliminated at once, log2(N) levels, each spread over the block's threads by
+/// (block, column); each eliminated block keeps its LU and couplings so that later
+/// right-hand sides (the second-order correction) reuse the factorization. The border is a
+/// second right-hand side and a 1 x 1 Schur complement. Fixed variables keep their place
+/// (identity rows), so every block has the same shape.
+///
+/// Every loop over knots or intervals is an Exec phase; every scalar decision comes from an
+/// Exec reduction, so all threads take the same branches (block-uniform control flow).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <new>
+#include <type_traits>
+
+#include "gto/colloc/block_exec.h"
+#include "gto/colloc/dubins_interval.h"
+#include "gto/colloc/edge.h"
+#include "gto/config.h"
+#include "gto/linalg/core.h"
+#include "gto/linalg/lu.h"
+
+namespace gto {
+
+/// KKT block size: three multipliers and four knot variables.
+constexpr int kDubinsKktBlock = 7;
+/// Widest reduction of the solver (scalars per thread in the reduction workspace).
+constexpr int kDubinsReduceWidth = 5;
+/// Largest filter the line search keeps (the oldest entry goes when it is full).
+constexpr int kDubinsFilterCap = 64;
+
+/// Why a phased solve stopped without converging (the host turns it into a message).
+enum class DubinsFailure : std::uint8_t {
+  kNone = 0,              ///< converged or hit the iteration limit
+  kNonFinite,             ///< an iterate was not finite
+  kRegularization,        ///< the KKT system could not be regularized
+  kLineSearch,            ///< the line search failed
+  kStationaryInfeasible,  ///< the line search failed at a stationary point of the violation
+};
+
+/// One start of one edge as the phased solver sees it (normalized units).
+template <typename T>
+struct DubinsBlockProblem {
+  int n = 0;                      ///< intervals N
+  Vector<T, 3> start;             ///< start pose
+  Vector<T, 3> goal;              ///< goal pose, heading on the branch to reach
+  T hMin = T(0);                  ///< lower bound of the interval length
+  CostKind cost = CostKind::kPathLength;  ///< objective
+  const T* scale = nullptr;       ///< interval j lasts scale[j] * h (sum n); null: uniform
+};
+
+/// Stopping rules of the phased solver, in the solver's arithmetic.
+template <typename T>
+struct DubinsBlockOptions {
+  T tol = T(1e-8);        ///< overall (scaled) optimality error
+  T primalTol = T(1e-9);  ///< max |defect|
+  T dualTol = T(1e-6);    ///< max |gradient of the Lagrangian|
+  T complTol = T(1e-6);   ///< max |complementarity|
+  int maxIterations = 200;        ///< Newton iterations
+  int filterCap = kDubinsFilterCap;  ///< filter entries kept (1 .. kDubinsFilterCap)
+};
+
+/// Options for precision T from SolveOptions (floats: tolerances clamped to kFloatTolFloor).
+template <typename T>
+DubinsBlockOptions<T> dubinsBlockOptions(const SolveOptions& opt) {
+  const double floor = sizeof(T) == sizeof(float) ? kFloatTolFloor : 0.0;
+  auto clampTol = [&](double t) { return T(t > floor ? t : floor); };
+  DubinsBlockOptions<T> o;
+  o.tol = clampTol(opt.tol);
+  o.primalTol = clampTol(opt.primalTol);
+  o.dualTol = clampTol(opt.dualTol);
+  o.complTol = clampTol(opt.complTol);
+  o.maxIterations = opt.maxIterations;
+  o.filterCap = opt.maxIterations < kDubinsFilterCap ? (opt.maxIterations > 0 ? opt.maxIterations : 1)
+                                                     : kDubinsFilterCap;
+  return o;
+}
+
+/// What one phased solve reports; the final point stays in the workspace (w, lam, zl, zu).
+template <typename T>
+struct DubinsBlockResult {
+  EdgeStatus status = EdgeStatus::kNotSolved;  ///< why it stopped
+  DubinsFailure failure = DubinsFailure::kNone;  ///< detail of a failure
+  int iterations = 0;   ///< Newton iterations
+  T objective = T(0);   ///< f at the end
+  T primalInf = T(0);   ///< max |c| at the end
+  T dualInf = T(0);     ///< max |grad L| at the end
+  T complInf = T(0);    ///< max |complementarity| at the end (mu = 0)
+  T h = T(0);           ///< final interval length
+  T zh = T(0);          ///< final multiplier of h >= hMin
+};
+
+/// The parts of an interval's Hessian (of lambda^T c plus the cost) the KKT blocks take.
+template <typename T>
+struct DubinsHessParts {
+  Matrix<T, 4, 4> a;    ///< d2/dw_j^2: into D_j
+  Matrix<T, 4, 4> b;    ///< d2/dw_{j+1}^2: into D_{j+1}
+  Matrix<T, 4, 4> c;    ///< d2/dw_{j+1} dw_j: L_{j+1}
+  Vector<T, 4> hb0;     ///< d2/dw_j dh: border of block j
+  Vector<T, 4> hb1;     ///< d2/dw_{j+1} dh: border of block j+1
+};
+
+/// The solver's block-shared workspace: arrays in one buffer (shared memory on the GPU).
+/// Knot arrays have n + 1 entries, interval arrays n, KKT arrays n + 1 (one per block).
+template <typename T>
+struct DubinsBlockWork {
+  using Block = Matrix<T, kDubinsKktBlock, kDubinsKktBlock>;  ///< KKT block
+  using BVec = Vector<T, kDubinsKktBlock>;                     ///< KKT block of a vector
+
+  Vector<T, 4>* w = nullptr;     ///< knots (x, y, theta, u): the iterate; input and output
+  Vector<T, 4>* wt = nullptr;    ///< trial knots
+  Vector<T, 4>* dw = nullptr;    ///< Newton step of the knots
+  Vector<T, 4>* socW = nullptr;  ///< corrected step of the knots
+  Vector<T, 4>* gw = nullptr;    ///< gradient of the Lagrangian (no bound terms) per knot
+  T* zl = nullptr;               ///< multipliers of u >= -1
+  T* zu = nullptr;               ///< multipliers of u <= 1
+  T* dzl = nullptr;              ///< their steps
+  T* dzu = nullptr;              ///< their steps
+  Vector<T, 3>* lam = nullptr;     ///< defect multipliers (interval j)
+  Vector<T, 3>* dl = nullptr;      ///< their Newton step
+  Vector<T, 3>* lamSoc = nullptr;  ///< their corrected step
+  Vector<T, 3>* c = nullptr;       ///< defects at the iterate
+  Vector<T, 3>* socC = nullptr;    ///< defects at the last trial point
+  Matrix<T, 3, kDubinsLocalVars>* jac = nullptr;  ///< defect Jacobians at the iterate
+  DubinsHessParts<T>* hp = nullptr;               ///< Hessian parts at the iterate
+  Block* D = nullptr;    ///< diagonal blocks (reduced in place by the factorization)
+  Block* L = nullptr;    ///< coupling of block k with its left neighbour (reduced in place)
+  Block* U = nullptr;    ///< coupling with the right neighbour, kept at elimination
+  Lu<T, kDubinsKktBlock>* P = nullptr;  ///< LU of each block at its elimination
+  BVec* bcol = nullptr;  ///< border column (the h entries)
+  BVec* rhs0 = nullptr;  ///< right-hand side of the last assembly
+  Matrix<T, kDubinsKktBlock, 2>* r = nullptr;  ///< right-hand sides, solved in place
+  T* partial = nullptr;  ///< reduction workspace, threads * kDubinsReduceWidth
+  T* filter = nullptr;   ///< filter pairs (theta, phi), filterCap of them
+
+  /// Lays the arrays out from base (null: only sizes) and returns the bytes they take.
+  GTO_HD static std::size_t layout(void* base, int n, int threads, int filterCap, DubinsBlockWork* out) {
+    std::size_t off = 0;
+    char* b = static_cast<char*>(base);
+    auto take = [&](auto*& ptr, std::size_t count) {
+      using P = std::remove_reference_t<decltype(*ptr)>;
+      off = (off + 15) / 16 * 16;
+      ptr = b != nullptr ? reinterpret_cast<P*>(b + off) : nullptr;
+      off += count * sizeof(P);
+    };
+    DubinsBlockWork w;
+    const std::size_t k = std::size_t(n) + 1, j = std::size_t(n);
+    take(w.D, k);
+    take(w.L, k);
+    take(w.U, k);
+    take(w.P, k);
+    take(w.r, k);
+    take(w.bcol, k);
+    take(w.rhs0, k);
+    take(w.jac, j);
+    take(w.hp, j);
+    take(w.w, k);
+    take(w.wt, k);
+    take(w.dw, k);
+    take(w.socW, k);
+    take(w.gw, k);
+    take(w.zl, k);
+    take(w.zu, k);
+    take(w.dzl, k);
+    take(w.dzu, k);
+    take(w.lam, j);
+    take(w.dl, j);
+    take(w.lamSoc, j);
+    take(w.c, j);
+    take(w.socC, j);
+    take(w.partial, std::size_t(threads) * kDubinsReduceWidth);
+    take(w.filter, 2 * std::size_t(filterCap));
+    if (out != nullptr) *out = w;
+    return (off + 15) / 16 * 16;
+  }
+};
+
+/// Threads per block the kernel uses for N intervals; the CPU runner orders its
+/// reductions by the same count, so both run one algorithm.
+GTO_HD_INLINE int dubinsBlockThreads(int n) {
+  const int half = (n + 2) / 2;  // ceil((n + 1) / 2): two knots per thread
+  const int t = (half + 31) / 32 * 32;
+  return t < 32 ? 32 : (t > 256 ? 256 : t);
+}
+
+/// The phased interior-point solver of one start; every thread of a block holds one of
+/// these (identical scalars), and all call solve() together.
+template <typename T, typename Exec>
+class DubinsBlockSolver {
+ public:
+  using Work = DubinsBlockWork<T>;       ///< workspace type
+  using Block = typename Work::Block;    ///< KKT block
+  using BVec = typename Work::BVec;      ///< KKT block of a vector
+  static constexpr int kB = kDubinsKktBlock;  ///< block size
+
+  /// Binds the solver to its block's executor, problem, options and workspace.
+  GTO_HD DubinsBlockSolver(const Exec& ex, const DubinsBlockProblem<T>& prob, const DubinsBlockOptions<T>& opt,
+                           const Work& wk)
+      : ex_(ex), prob_(prob), opt_(opt), wk_(wk), n_(prob.n) {}
+
+  /// Solves from the primal guess in wk.w and h0; the last iterate stays in the workspace.
+  GTO_HD_INLINE DubinsBlockResult<T> solve(T h0) {
+    DubinsBlockResult<T> rep;
+    h_ = h0;
+    initialize();
+    T mu = T(0.1);
+    fc_ = 0;
+    T deltaLast = T(0);  // last nonzero Hessian regularization
+    const T kappaEps = T(10), kappaMu = T(0.2);
+    const T muMin = opt_.tol / T(10);
+    for (int iter = 0;; ++iter) {
+      h88_ = evaluate(wk_.w, true);
+      gh_ = gradient(wk_.lam, true);
+      const Errors e0 = errors(T(0));
+      rep.iterations = iter;
+      rep.objective = objectiveOf(wk_.w, h_);
+      rep.primalInf = e0.primal;
+      rep.dualInf = e0.dual;
+      rep.complInf = e0.comp;
+      rep.h = h_;
+      rep.zh = zh_;
+      if (!finite(rep.objective) || !finite(rep.primalInf) || !finite(rep.dualInf)) {
+        rep.status = EdgeStatus::kNumericalFailure;
+        rep.failure = DubinsFailure::kNonFinite;
+        return rep;
+      }
+      if (e0.overall <= opt_.tol && e0.primal <= opt_.primalTol && e0.dual <= opt_.dualTol &&
+          e0.comp <= opt_.complTol) {
+        rep.status = EdgeStatus::kConverged;
+        return rep;
+      }
+      if (iter >= opt_.maxIterations) {
+        rep.status = EdgeStatus::kMaxIterations;
+        return rep;
+      }
+      // Barrier update (possibly several in a row, as Ipopt does).
+      for (;;) {
+        const Errors em = errors(mu);
+        if (em.overall > kappaEps * mu || mu <= muMin) break;
+        mu = gto::max(muMin, gto::min(kappaMu * mu, mu * gto::sqrt(mu)));  // mu^1.5
+        fc_ = 0;  // a new barrier problem starts with an empty filter
+      }
+      // Newton step with inertia-free regularization.
+      T deltaW = T(0), deltaC = T(0);
+      bool ok = false;
+      for (int attempt = 0; attempt < 60; ++attempt) {
+        assemble(mu, deltaW, deltaC, false);
+        const bool factored = factor();
+        if (factored && solveStep(wk_.dw, wk_.dl) && curvatureOk(deltaC)) {
+          ok = true;
+          break;
+        }
+        if (!factored && deltaC == T(0)) deltaC = T(1e-8) * gto::sqrt(gto::sqrt(mu));
+        if (deltaW == T(0))
+          deltaW = deltaLast == T(0) ? T(1e-4) : gto::max(T(1e-20), deltaLast / T(3));
+        else
+          deltaW *= deltaLast == T(0) ? T(100) : T(8);
+        if (deltaW > T(1e20)) break;
+      }
+      if (!ok) {
+        rep.status = EdgeStatus::kNumericalFailure;
+        rep.failure = DubinsFailure::kRegularization;
+        return rep;
+      }
+      if (deltaW > T(0)) deltaLast = deltaW;
+      boundSteps(mu);
+      const T tau = gto::max(T(0.99), T(1) - mu);
+      const T alphaMax = fractionToBoundary(wk_.dw, dh_, tau);
+      T alphaZ = fractionToBoundaryDual(tau);
+      const T phi0 = barrierObjective(wk_.w, h_, mu);
+      const T theta0 = c1_;
+      if (iter == 0) {
+        thetaMax_ = T(1e4) * gto::max(T(1), theta0);
+        thetaMin_ = T(1e-4) * gto::max(T(1), theta0);
+      }
+      const T dirDeriv = directionalDerivative(mu);
+      // Filter line search (Waechter & Biegler, section 2.3): a trial point is acceptable
+      // if the filter does not dominate it and it improves feasibility or the barrier
+      // objective enough; near feasibility, with a descent direction, Armijo decides.
+      LineSearch ls{theta0, phi0, dirDeriv, false};
+      T alpha = alphaMax;
+      bool accepted = false;
+      for (int lsIt = 0; lsIt < 50 && alpha > T(1e-14); ++lsIt) {
+        trial(wk_.dw, dh_, alpha);
+        const T phi = barrierObjective(wk_.wt, ht_, mu);
+        if (acceptable(ls, c1_, phi, alpha)) {
+          accepted = true;
+          break;
+        }
+        if (lsIt == 0 && finite(phi) && c1_ >= theta0) {
+          // Second-order correction: re-solve with the defects at the trial point.
+          if (secondOrderCorrection(mu, alpha, tau, ls)) {
+            accepted = true;
+            alpha = T(1);  // the corrected step replaces the direction
+            boundSteps(mu);
+            alphaZ = fractionToBoundaryDual(tau);
+            break;
+          }
+        }
+        alpha *= T(0.5);
+      }
+      if (accepted && !ls.fType) addToFilter((T(1) - T(1e-5)) * theta0, phi0 - T(1e-5) * theta0);
+      if (!accepted) {
+        rep.status = EdgeStatus::kNumericalFailure;
+        rep.failure = DubinsFailure::kLineSearch;
+        if (e0.primal > opt_.primalTol && stationaryInfeasibility(e0.primal)) {
+          rep.status = EdgeStatus::kLocallyInfeasible;
+          rep.failure = DubinsFailure::kStationaryInfeasible;
+        }
+        return rep;
+      }
+      acceptStep(alpha, alphaZ, mu);
+    }
+  }
+
+ private:
+  struct Errors {
+    T overall, primal, dual, comp;
+  };
+  struct LineSearch {
+    T theta0, phi0, dirDeriv;
+    bool fType;
+  };
+
+  GTO_HD_INLINE static bool finite(T v) { return v - v == T(0); }
+  GTO_HD_INLINE bool fixedVar(int k, int i) const { return i < 3 && (k == 0 || k == n_); }
+  GTO_HD_INLINE T scaleOf(int j) const { return prob_.scale != nullptr ? prob_.scale[j] : T(1); }
+  GTO_HD_INLINE bool chord() const { return prob_.cost == CostKind::kChordLength; }
+
+  GTO_HD_INLINE static Vector<T, kDubinsLocalVars> localVars(const Vector<T, 4>& a, const Vector<T, 4>& b, T h) {
+    Vector<T, kDubinsLocalVars> z;
+    z.template segment<0, 4>() = a;
+    z.template segment<4, 4>() = b;
+    z.template ve<8>() = h;
+    return z;
+  }
+
+  template <int W, typename Item>
+  GTO_HD_INLINE Vector<T, W> sum(int count, Item&& item) const {
+    return ex_.reduce(count, Vector<T, W>::zero(), wk_.partial, item, [](Vector<T, W>& a, const Vector<T, W>& v) {
+      GTO_UNROLL
+      for (int i = 0; i < W; ++i) a[i] += v[i];
+    });
+  }
+  template <typename Item>
+  GTO_HD_INLINE T maxOf(int count, Item&& item) const {
+    return ex_.reduce(count, Vector<T, 1>(T(0)), wk_.partial, item,
+                      [](Vector<T, 1>& a, const Vector<T, 1>& v) { a[0] = gto::max(a[0], v[0]); })[0];
+  }
+  template <typename Item>
+  GTO_HD_INLINE T minOf(int count, T init, Item&& item) const {
+    return ex_.reduce(count, Vector<T, 1>(init), wk_.partial, item,
+                      [](Vector<T, 1>& a, const Vector<T, 1>& v) { a[0] = gto::min(a[0], v[0]); })[0];
+  }
+
+  GTO_HD void initialize() {
+    const Vector<T, 3> start = prob_.start, goal = prob_.goal;
+    const int n = n_;
+    ex_.forEach(n + 1, [&](int k) {
+      Vector<T, 4>& wk = wk_.w[k];
+      if (k == 0) wk.template segment<0, 3>() = start;
+      if (k == n) wk.template segment<0, 3>() = goal;
+      // Push controls strictly inside their bounds (Ipopt's bound_push, 1e-2).
+      T& u = wk.template ve<3>();
+      u = finite(u) ? gto::min(T(0.99), gto::max(T(-0.99), u)) : T(0);
+      wk_.zl[k] = T(1);
+      wk_.zu[k] = T(1);
+      if (k < n) wk_.lam[k] = Vector<T, 3>::zero();
+    });
+    const T hPush = T(1e-2) * gto::max(T(1), prob_.hMin);
+    if (!(h_ >= prob_.hMin + hPush)) h_ = prob_.hMin + hPush;
+    zh_ = T(1);
+    // Least-squares multipliers (Ipopt's default): solve [I J^T; J 0] [d; lam] = [-(g - z); 0].
+    evaluate(wk_.w, false);
+    gh_ = gradient(wk_.lam, false);
+    assemble(T(0), T(0), T(0), true);
+    if (factor() && solveStep(wk_.dw, wk_.dl)) {
+      const T lamMax = maxOf(n, [&](int j) { return Vector<T, 1>(wk_.dl[j].maxAbs()); });
+      if (lamMax <= T(1e3)) ex_.forEach(n, [&](int j) { wk_.lam[j] = wk_.dl[j]; });
+    }
+  }
+
+  // ---- evaluation ----
+
+  /// Defects and Jacobians at (w, h) into c, jac; with hess, the Hessian parts of
+  /// lam^T c + f into hp. Returns the sum of the h-h Hessian entries (with hess).
+  GTO_HD T evaluate(const Vector<T, 4>* w, bool hess) {
+    const T h = h_;
+    const bool chordCost = chord();
+    return sum<1>(n_, [&](int j) {
+      DubinsIntervalEval<T> ev;
+      const T sj = scaleOf(j);
+      dubinsInterval(localVars(w[j], w[j + 1], sj * h), hess ? &wk_.lam[j] : static_cast<const Vector<T, 3>*>(nullptr),
+                     ev);
+      // Chain rule for h_j = scale_j h: the h column and row pick up the factor.
+      GTO_UNROLL
+      for (int r = 0; r < 3; ++r) ev.jac(r, 8) *= sj;
+      wk_.c[j] = ev.c;
+      wk_.jac[j] = ev.jac;
+      Vector<T, 1> h88(T(0));
+      if (!hess) return h88;
+      if (chordCost) {
+        DubinsCostEval<T> ce;
+        dubinsIntervalCost(true, localVars(w[j], w[j + 1], h), true, ce);
+        ev.hess = ev.hess + ce.hess;  // no h entries: the chord does not depend on h
+      }
+      DubinsHessParts<T>& p = wk_.hp[j];
+      p.a = ev.hess.template block<0, 0, 4, 4>();
+      p.b = ev.hess.template block<4, 4, 4, 4>();
+      p.c = ev.hess.template block<4, 0, 4, 4>();
+      p.hb0 = sj * ev.hess.template block<0, 8, 4, 1>();
+      p.hb1 = sj * ev.hess.template block<4, 8, 4, 1>();
+      h88[0] = sj * sj * ev.hess(8, 8);
+      return h88;
+    })[0];
+  }
+
+  /// Objective at (w, h).
+  GTO_HD T objectiveOf(const Vector<T, 4>* w, T h) const {
+    if (!chord()) return T(n_) * h;  // the sum of the interval lengths (the scales sum to n)
+    return sum<1>(n_, [&](int j) {
+      DubinsCostEval<T> ce;
+      dubinsIntervalCost(true, localVars(w[j], w[j + 1], h), false, ce);
+      return Vector<T, 1>(ce.f);
+    })[0];
+  }
+
+  /// Gradient of f (cost) plus sum_j J_j^T v_j (v = lam, c, ...; withCost false: J^T v
+  /// only) per knot into gw; returns its h part. Each knot gathers from its two intervals.
+  GTO_HD T gradient(const Vector<T, 3>* v, bool withV, bool withCost = true) {
+    const T h = h_;
+    const int n = n_;
+    const bool chordCost = chord();
+    return sum<1>(n + 1, [&](int k) {
+      Vector<T, 4> g = Vector<T, 4>::zero();
+      Vector<T, 1> gh(T(0));
+      if (k > 0) {
+        const int j = k - 1;
+        if (withCost && chordCost) {
+          DubinsCostEval<T> ce;
+          dubinsIntervalCost(true, localVars(wk_.w[j], wk_.w[j + 1], h), false, ce);
+          g = g + ce.grad.template segment<4, 4>();
+        }
+        if (withV) {
+          const Vector<T, kDubinsLocalVars> jt = wk_.jac[j].transpose() * v[j];
+          g = g + jt.template segment<4, 4>();
+        }
+      }
+      if (k < n) {
+        const int j = k;
+        if (withCost) {
+          if (chordCost) {
+            DubinsCostEval<T> ce;
+            dubinsIntervalCost(true, localVars(wk_.w[j], wk_.w[j + 1], h), false, ce);
+            g = g + ce.grad.template segment<0, 4>();
+          } else {
+            gh[0] += scaleOf(j);  // d(sum_j scale_j h)/dh
+          }
+        }
+        if (withV) {
+          const Vector<T, kDubinsLocalVars> jt = wk_.jac[j].transpose() * v[j];
+          g = g + jt.template segment<0, 4>();
+          gh[0] += jt.template ve<8>();
+        }
+      }
+      wk_.gw[k] = g;
+      return gh;
+    })[0];
+  }
+
+  /// Ipopt's optimality error for barrier parameter mu (mu = 0: the NLP's), from gw, gh_.
+  GTO_HD Errors errors(T mu) const {
+    const int n = n_;
+    const Vector<T, kDubinsReduceWidth> v = ex_.reduce(
+        n + 1, Vector<T, kDubinsReduceWidth>::zero(), wk_.partial,
+        [&](int k) {
+          Vector<T, kDubinsReduceWidth> e = Vector<T, kDubinsReduceWidth>::zero();
+          GTO_UNROLL
+          for (int i = 0; i < 4; ++i) {
+            if (fixedVar(k, i)) continue;
+            T g = wk_.gw[k][i];
+            if (i == 3) g += wk_.zu[k] - wk_.zl[k];
+            e[0] = gto::max(e[0], gto::abs(g));
+          }
+          const T u = wk_.w[k].template ve<3>();
+          e[1] = gto::max(gto::abs((u + T(1)) * wk_.zl[k] - mu), gto::abs((T(1) - u) * wk_.zu[k] - mu));
+          e[2] = wk_.zl[k] + wk_.zu[k];
+          if (k < n) {
+            e[3] = wk_.c[k].maxAbs();
+            e[4] = gto::abs(wk_.lam[k][0]) + gto::abs(wk_.lam[k][1]) + gto::abs(wk_.lam[k][2]);
+          }
+          return e;
+        },
+        [](Vector<T, kDubinsReduceWidth>& a, const Vector<T, kDubinsReduceWidth>& b) {
+          a[0] = gto::max(a[0], b[0]);
+          a[1] = gto::max(a[1], b[1]);
+          a[2] += b[2];
+          a[3] = gto::max(a[3], b[3]);
+          a[4] += b[4];
+        });
+    const T dual = gto::max(gto::abs(gh_ - zh_), v[0]);
+    const T comp = gto::max(v[1], gto::abs((h_ - prob_.hMin) * zh_ - mu));
+    const T zSum = zh_ + v[2];
+    const T nCons = T(3 * n), nZ = T(2 * (n + 1) + 1);
+    const T sMax = T(100);
+    const T sd = gto::max(sMax, (v[4] + zSum) / (nCons + nZ)) / sMax;
+    const T sc = gto::max(sMax, zSum / nZ) / sMax;
+    Errors e;
+    e.primal = v[3];
+    e.dual = dual;
+    e.comp = comp;
+    e.overall = gto::max(dual / sd, gto::max(e.primal, comp / sc));
+    return e;
+  }
+
+  // ---- KKT assembly ----
+
+  /// Block k of the KKT matrix (ls: the least-squares multiplier system, W = I, no barrier).
+  GTO_HD void assemble(T mu, T deltaW, T deltaC, bool ls) {
+    const int n = n_;
+    ex_.forEach(n + 1, [&](int k) {
+      Block& D = wk_.D[k];
+      Block& L = wk_.L[k];
+      BVec b = BVec::zero();
+      BVec rh = BVec::zero();
+      D = Block::zero();
+      L = Block::zero();
+      if (k > 0) {
+        const Matrix<T, 3, kDubinsLocalVars>& J = wk_.jac[k - 1];
+        GTO_UNROLL
+        for (int r = 0; r < 3; ++r) {
+          GTO_UNROLL
+          for (int c = 0; c < 4; ++c) {
+            D(r, 3 + c) = J(r, 4 + c);
+            D(3 + c, r) = J(r, 4 + c);
+            L(r, 3 + c) = J(r, c);
+          }
+          b[r] = J(r, 8);
+        }
+        if (!ls) {
+          const DubinsHessParts<T>& p = wk_.hp[k - 1];
+          GTO_UNROLL
+          for (int r = 0; r < 4; ++r) {
+            GTO_UNROLL
+            for (int c = 0; c < 4; ++c) {
+              D(3 + r, 3 + c) += p.b(r, c);
+              L(3 + r, 3 + c) = p.c(r, c);
+            }
+            b[3 + r] += p.hb1[r];
+          }
+        }
+      }
+      if (k < n && !ls) {
+        const DubinsHessParts<T>& p = wk_.hp[k];
+        GTO_UNROLL
+        for (int r = 0; r < 4; ++r) {
+          GTO_UNROLL
+          for (int c = 0; c < 4; ++c) D(3 + r, 3 + c) += p.a(r, c);
+          b[3 + r] += p.hb0[r];
+        }
+      }
+      const T u = wk_.w[k].template ve<3>();
+      const T sl = u + T(1), su = T(1) - u;
+      GTO_UNROLL
+      for (int i = 0; i < 4; ++i) rh[3 + i] = -wk_.gw[k][i];
+      if (ls) {
+        GTO_UNROLL
+        for (int i = 0; i < 4; ++i) D(3 + i, 3 + i) = T(1);
+        rh[6] += wk_.zl[k] - wk_.zu[k];
+      } else {
+        GTO_UNROLL
+        for (int i = 0; i < 4; ++i) D(3 + i, 3 + i) += deltaW;
+        D(6, 6) += wk_.zl[k] / sl + wk_.zu[k] / su;
+        rh[6] += mu / sl - mu / su;
+        if (k > 0) {
+          GTO_UNROLL
+          for (int i = 0; i < 3; ++i) {
+            D(i, i) -= deltaC;
+            rh[i] = -wk_.c[k - 1][i];
+          }
+        }
+      }
+      // Identity rows and columns for fixed variables and block 0's unused multipliers;
+      // the columns of L for the fixed variables of the left neighbour.
+      GTO_UNROLL
+      for (int i = 0; i < kB; ++i) {
+        const bool fixed = (k == 0 && i < 3) || (i >= 3 && fixedVar(k, i - 3));
+        const bool leftFixed = k == 1 && i < 6;  // block 0: multipliers and (x, y, theta)
+        GTO_UNROLL
+        for (int c = 0; c < kB; ++c) {
+          if (fixed) {
+            D(i, c) = T(0);
+            D(c, i) = T(0);
+            L(i, c) = T(0);
+          }
+          if (leftFixed) L(c, i) = T(0);
+        }
+        if (fixed) {
+          D(i, i) = T(1);
+          b[i] = T(0);
+          rh[i] = T(0);
+        }
+      }
+      wk_.bcol[k] = b;
+      wk_.rhs0[k] = rh;
+      wk_.r[k].template col<0>() = rh;
+      wk_.r[k].template col<1>() = b;
+    });
+    const T sh = h_ - prob_.hMin;
+    dcorner_ = ls ? T(1) : h88_ + zh_ / sh + deltaW;
+    rh_ = ls ? -(gh_ - zh_) : -(gh_ - mu / sh);
+  }
+
+  // ---- block cyclic reduction ----
+
+  /// Pivot test of the blocks, relative to their largest entry: eps^2 (as block_tridiag.h).
+  static constexpr T kPivotTol = Epsilon<T>::value * Epsilon<T>::value;
+
+  /// x = P^-1 column c of M (M in the workspace).
+  GTO_HD_INLINE static BVec solveColumn(const Lu<T, kB>& P, const Block& M, int c) {
+    BVec v;
+    GTO_UNROLL
+    for (int i = 0; i < kB; ++i) v[i] = M(i, c);
+    return P.solve(v);
+  }
+  /// M^T x.
+  GTO_HD_INLINE static BVec transposeTimes(const Block& M, const BVec& x) {
+    BVec y = BVec::zero();
+    GTO_UNROLL
+    for (int r = 0; r < kB; ++r) {
+      GTO_UNROLL
+      for (int i = 0; i < kB; ++i) y[i] += M(r, i) * x[r];
+    }
+    return y;
+  }
+
+  /// Factors the assembled block part by cyclic reduction; false if a pivot block is
+  /// singular or not finite.
+  GTO_HD bool factor() {
+    const int n = n_;
+    for (int s = 1; s <= n; s *= 2) {
+      const int nOdd = (n / s + 1) / 2;  // blocks s, 3s, 5s, ... <= n
+      const T okAll = minOf(nOdd, T(1), [&](int m) {
+        const int i = s * (2 * m + 1);
+        Block& U = wk_.U[i];
+        if (i + s <= n) {
+          const Block& Lr = wk_.L[i + s];
+          GTO_UNROLL
+          for (int r = 0; r < kB; ++r) {
+            GTO_UNROLL
+            for (int c = 0; c < kB; ++c) U(r, c) = Lr(c, r);
+          }
+        } else {
+          U = Block::zero();
+        }
+        new (&wk_.P[i]) Lu<T, kB>(wk_.D[i], kPivotTol);
+        return Vector<T, 1>(wk_.P[i].ok() ? T(1) : T(0));
+      });
+      if (!(okAll > T(0))) return false;
+      // Kept blocks e = 0, 2s, 4s, ...: item (e, column), 7 columns of D_e then 7 of L_e.
+      const int nKept = n / (2 * s) + 1;
+      ex_.forEach(nKept * 2 * kB, [&](int it) {
+        const int e = 2 * s * (it / (2 * kB));
+        const int c = it % (2 * kB);
+        if (c < kB) {
+          BVec y = BVec::zero();
+          if (e >= s) {  // left neighbour o = e - s: L_e = U_o^T
+            const int o = e - s;
+            y = y + transposeTimes(wk_.U[o], solveColumn(wk_.P[o], wk_.U[o], c));
+          }
+          if (e + s <= n) {  // right neighbour o = e + s: U_e = L_o^T
+            const int o = e + s;
+            y = y + transposeTimes(wk_.L[o], solveColumn(wk_.P[o], wk_.L[o], c));
+          }
+          Block& D = wk_.D[e];
+          GTO_UNROLL
+          for (int i = 0; i < kB; ++i) D(i, c) -= y[i];
+        } else if (e >= 2 * s) {
+          // The new coupling with e - 2s: -L_e P_o^-1 L_o with o = e - s.
+          const int o = e - s, cc = c - kB;
+          const BVec y = transposeTimes(wk_.U[o], solveColumn(wk_.P[o], wk_.L[o], cc));
+          Block& L = wk_.L[e];
+          GTO_UNROLL
+          for (int i = 0; i < kB; ++i) L(i, cc) = -y[i];
+        }
+      });
+    }
+    const T ok0 = minOf(1, T(1), [&](int) {
+      new (&wk_.P[0]) Lu<T, kB>(wk_.D[0], kPivotTol);
+      return Vector<T, 1>(wk_.P[0].ok() ? T(1) : T(0));
+    });
+    return ok0 > T(0);
+  }
+
+  /// Solves the factored block part for both columns of r in place.
+  GTO_HD void solveBlocks() {
+    const int n = n_;
+    int sTop = 1;
+    for (int s = 1; s <= n; s *= 2) {
+      sTop = s;
+      const int nKept = n / (2 * s) + 1;
+      ex_.forEach(nKept * 2, [&](int it) {
+        const int e = 2 * s * (it / 2), c = it % 2;
+        BVec y = BVec::zero();
+        if (e >= s) {
+          const int o = e - s;
+          y = y + transposeTimes(wk_.U[o], wk_.P[o].solve(colAt(wk_.r[o], c)));
+        }
+        if (e + s <= n) {
+          const int o = e + s;
+          y = y + transposeTimes(wk_.L[o], wk_.P[o].solve(colAt(wk_.r[o], c)));
+        }
+        GTO_UNROLL
+        for (int i = 0; i < kB; ++i) wk_.r[e](i, c) -= y[i];
+      });
+    }
+    ex_.forEach(2, [&](int c) {
+      const BVec x = wk_.P[0].solve(colAt(wk_.r[0], c));
+      GTO_UNROLL
+      for (int i = 0; i < kB; ++i) wk_.r[0](i, c) = x[i];
+    });
+    for (int s = sTop; s >= 1; s /= 2) {
+      const int nOdd = (n / s + 1) / 2;
+      ex_.forEach(nOdd * 2, [&](int it) {
+        const int i = s * (2 * (it / 2) + 1), c = it % 2;
+        BVec v = colAt(wk_.r[i], c);
+        const BVec xl = colAt(wk_.r[i - s], c);
+        v = v - wk_.L[i] * xl;
+        if (i + s <= n) {
+          const BVec xr = colAt(wk_.r[i + s], c);
+          v = v - wk_.U[i] * xr;
+        }
+        const BVec x = wk_.P[i].solve(v);
+        GTO_UNROLL
+        for (int q = 0; q < kB; ++q) wk_.r[i](q, c) = x[q];
+      });
+    }
+  }
+
+  /// Solves the factored KKT for the assembled right-hand sides and the border; the step
+  /// lands in (dwOut, dlOut, dh_). False when the border's Schur complement is not
+  /// positive (wrong inertia) or a value is not finite. Leaves the sums the curvature
+  /// test needs.
+  GTO_HD bool solveStep(Vector<T, 4>* dwOut, Vector<T, 3>* dlOut) {
+    solveBlocks();
+    const Vector<T, 2> sr = sum<2>(n_ + 1, [&](int k) {
+      Vector<T, 2> v;
+      v[0] = dot(wk_.bcol[k], BVec(wk_.r[k].template col<1>()));
+      v[1] = dot(wk_.bcol[k], BVec(wk_.r[k].template col<0>()));
+      return v;
+    });
+    const T s = dcorner_ - sr[0];
+    if (!(s > T(0)) || !finite(s)) return false;
+    const T dh = (rh_ - sr[1]) / s;
+    if (!finite(dh)) return false;
+    // x = y0 - dh y1, and the quantities of the curvature test.
+    const Vector<T, kDubinsReduceWidth> q = sum<kDubinsReduceWidth>(n_ + 1, [&](int k) {
+      const BVec x = BVec(wk_.r[k].template col<0>()) - dh * BVec(wk_.r[k].template col<1>());
+      const BVec& r0 = wk_.rhs0[k];
+      Vector<T, kDubinsReduceWidth> e = Vector<T, kDubinsReduceWidth>::zero();
+      T bad = T(0);
+      GTO_UNROLL
+      for (int i = 0; i < kB; ++i) bad += finite(x[i]) ? T(0) : T(1);
+      GTO_UNROLL
+      for (int i = 3; i < kB; ++i) {
+        e[0] += x[i] * r0[i];
+        e[1] += x[i] * x[i];
+      }
+      if (k > 0) {
+        GTO_UNROLL
+        for (int i = 0; i < 3; ++i) {
+          e[2] += x[i] * r0[i];
+          e[3] += x[i] * x[i];
+        }
+        dlOut[k - 1] = x.template segment<0, 3>();
+      }
+      e[4] = bad;
+      dwOut[k] = x.template segment<3, 4>();
+      return e;
+    });
+    if (q[4] > T(0)) return false;
+    dhSolve_ = dh;
+    if (dwOut == wk_.dw) dh_ = dh;
+    curvQuad_ = q[0] + dh * rh_ - q[2];
+    curvNorm_ = q[1] + dh * dh;
+    curvLam_ = q[3];
+    return true;
+  }
+
+  /// Chiang-Zavala curvature test on the primal step, d^T W d from the solve's sums.
+  GTO_HD bool curvatureOk(T deltaC) const {
+    return curvQuad_ - deltaC * curvLam_ >= T(1e-10) * curvNorm_;
+  }
+
+  // ---- step, line search ----
+
+  GTO_HD void boundSteps(T mu) {
+    ex_.forEach(n_ + 1, [&](int k) {
+      const T u = wk_.w[k].template ve<3>(), du = wk_.dw[k].template ve<3>();
+      const T sl = u + T(1), su = T(1) - u;
+      wk_.dzl[k] = mu / sl - wk_.zl[k] - wk_.zl[k] / sl * du;
+      wk_.dzu[k] = mu / su - wk_.zu[k] + wk_.zu[k] / su * du;
+    });
+    const T sh = h_ - prob_.hMin;
+    dzh_ = mu / sh - zh_ - zh_ / sh * dh_;
+  }
+
+  GTO_HD T fractionToBoundary(const Vector<T, 4>* dw, T dh, T tau) const {
+    T a = minOf(n_ + 1, T(1), [&](int k) {
+      const T u = wk_.w[k].template ve<3>(), du = dw[k].template ve<3>();
+      T ak = T(1);
+      if (du < T(0)) ak = gto::min(ak, -tau * (u + T(1)) / du);
+      if (du > T(0)) ak = gto::min(ak, tau * (T(1) - u) / du);
+      return Vector<T, 1>(ak);
+    });
+    if (dh < T(0)) a = gto::min(a, -tau * (h_ - prob_.hMin) / dh);
+    // h may at most halve per step: far from feasibility the linearized defects let the
+    // time shrink to its bound, where the transcription has no feasible point left.
+    if (dh < T(0)) a = gto::min(a, T(-0.5) * h_ / dh);
+    return a;
+  }
+
+  GTO_HD T fractionToBoundaryDual(T tau) const {
+    T a = minOf(n_ + 1, T(1), [&](int k) {
+      T ak = T(1);
+      if (wk_.dzl[k] < T(0)) ak = gto::min(ak, -tau * wk_.zl[k] / wk_.dzl[k]);
+      if (wk_.dzu[k] < T(0)) ak = gto::min(ak, -tau * wk_.zu[k] / wk_.dzu[k]);
+      return Vector<T, 1>(ak);
+    });
+    if (dzh_ < T(0)) a = gto::min(a, -tau * zh_ / dzh_);
+    return a;
+  }
+
+  GTO_HD void trial(const Vector<T, 4>* dw, T dh, T alpha) {
+    ex_.forEach(n_ + 1, [&](int k) { wk_.wt[k] = wk_.w[k] + alpha * dw[k]; });
+    ht_ = h_ + alpha * dh;
+  }
+
+  /// Barrier objective phi_mu at (w, h); leaves theta = ||c||_1 in c1_ and the defects
+  /// in socC. Infinite outside the bounds.
+  GTO_HD T barrierObjective(const Vector<T, 4>* w, T h, T mu) {
+    const int n = n_;
+    const bool chordCost = chord();
+    const Vector<T, 4> v = ex_.reduce(
+        n + 1, Vector<T, 4>::zero(), wk_.partial,
+        [&](int k) {
+          Vector<T, 4> e = Vector<T, 4>::zero();
+          const T u = w[k].template ve<3>();
+          if (u > T(-1) && u < T(1))
+            e[0] = -(gto::log(u + T(1)) + gto::log(T(1) - u));
+          else
+            e[1] = T(1);
+          if (k < n) {
+            DubinsIntervalEval<T> ev;
+            dubinsInterval(localVars(w[k], w[k + 1], scaleOf(k) * h), static_cast<const Vector<T, 3>*>(nullptr), ev);
+            wk_.socC[k] = ev.c;
+            e[2] = gto::abs(ev.c[0]) + gto::abs(ev.c[1]) + gto::abs(ev.c[2]);
+            if (chordCost) {
+              DubinsCostEval<T> ce;
+              dubinsIntervalCost(true, localVars(w[k], w[k + 1], h), false, ce);
+              e[3] = ce.f;
+            }
+          }
+          return e;
+        },
+        [](Vector<T, 4>& a, const Vector<T, 4>& b) {
+          a[0] += b[0];
+          a[1] = gto::max(a[1], b[1]);
+          a[2] += b[2];
+          a[3] += b[3];
+        });
+    c1_ = v[2];
+    if (v[1] > T(0) || !(h > prob_.hMin)) return largeValue();
+    const T f = chordCost ? v[3] : T(n) * h;
+    return f + mu * (v[0] - gto::log(h - prob_.hMin));
+  }
+
+  /// grad(phi_mu)^T d along the Newton step.
+  GTO_HD T directionalDerivative(T mu) {
+    const T ghCost = gradient(wk_.lam, false);  // cost gradient only, into gw
+    const T g = sum<1>(n_ + 1, [&](int k) {
+      const T u = wk_.w[k].template ve<3>();
+      T gk = T(0);
+      GTO_UNROLL
+      for (int i = 0; i < 4; ++i) gk += wk_.gw[k][i] * wk_.dw[k][i];
+      gk += (-mu / (u + T(1)) + mu / (T(1) - u)) * wk_.dw[k].template ve<3>();
+      return Vector<T, 1>(gk);
+    })[0];
+    return g + (ghCost - mu / (h_ - prob_.hMin)) * dh_;
+  }
+
+  GTO_HD bool acceptable(LineSearch& ls, T theta, T phi, T alpha) const {
+    if (!finite(phi) || !(theta <= thetaMax_)) return false;
+    for (int i = 0; i < fc_; ++i)
+      if (theta >= wk_.filter[2 * i] && phi >= wk_.filter[2 * i + 1]) return false;
+    const bool switching = ls.dirDeriv < T(0) &&
+                           alpha * powPos(-ls.dirDeriv, T(2.3)) > powPos(ls.theta0, T(1.1));
+    if (ls.theta0 <= thetaMin_ && switching) {
+      ls.fType = true;
+      return phi <= ls.phi0 + T(1e-8) * alpha * ls.dirDeriv;
+    }
+    ls.fType = false;
+    return theta <= (T(1) - T(1e-5)) * ls.theta0 || phi <= ls.phi0 - T(1e-5) * ls.theta0;
+  }
+
+  /// A value no acceptable phi reaches (infinity would need <limits> on the device).
+  GTO_HD_INLINE static T largeValue() { return T(1) / T(0); }
+
+  /// Column c (runtime) of a right-hand-side pair.
+  GTO_HD_INLINE static BVec colAt(const Matrix<T, kB, 2>& m, int c) {
+    BVec v;
+    GTO_UNROLL
+    for (int i = 0; i < kB; ++i) v[i] = m(i, c);
+    return v;
+  }
+
+  /// x^p for x >= 0.
+  GTO_HD_INLINE static T powPos(T x, T p) { return x > T(0) ? gto::exp(p * gto::log(x)) : T(0); }
+
+  GTO_HD void addToFilter(T theta, T phi) {
+    const int cap = opt_.filterCap;
+    const int fc = fc_;
+    ex_.single([&] {
+      if (fc == cap)
+        for (int i = 0; i + 1 < cap; ++i) {
+          wk_.filter[2 * i] = wk_.filter[2 * i + 2];
+          wk_.filter[2 * i + 1] = wk_.filter[2 * i + 3];
+        }
+      const int at = fc == cap ? cap - 1 : fc;
+      wk_.filter[2 * at] = theta;
+      wk_.filter[2 * at + 1] = phi;
+    });
+    if (fc_ < cap) ++fc_;
+  }
+
+  /// Ipopt's second-order correction (one): c_soc = alpha c(x) + c(x + alpha d).
+  GTO_HD bool secondOrderCorrection(T mu, T alpha, T tau, LineSearch& ls) {
+    ex_.forEach(n_ + 1, [&](int k) {
+      BVec r0 = wk_.rhs0[k];
+      if (k > 0) {
+        GTO_UNROLL
+        for (int i = 0; i < 3; ++i) r0[i] = -(alpha * wk_.c[k - 1][i] + wk_.socC[k - 1][i]);
+      }
+      wk_.r[k].template col<0>() = r0;
+      wk_.r[k].template col<1>() = wk_.bcol[k];
+    });
+    // Re-solve with the same factorization and the same dual right-hand side.
+    if (!solveStep(wk_.socW, wk_.lamSoc)) return false;
+    const T dh = dhSolve_;
+    const T a = fractionToBoundary(wk_.socW, dh, tau);
+    trial(wk_.socW, dh, a);
+    const T phi = barrierObjective(wk_.wt, ht_, mu);
+    if (!acceptable(ls, c1_, phi, alpha)) return false;  // dw, dl, dh_ stay the Newton step's
+    // Take the corrected step as the step (primal and defect multipliers, scaled by a).
+    ex_.forEach(n_ + 1, [&](int k) {
+      wk_.dw[k] = a * wk_.socW[k];
+      if (k > 0) wk_.dl[k - 1] = a * wk_.lamSoc[k - 1];
+    });
+    dh_ = a * dh;
+    return true;
+  }
+
+  /// Primal (and defect multipliers) by alpha from the trial point, bound multipliers by alphaZ.
+  GTO_HD void acceptStep(T alpha, T alphaZ, T mu) {
+    const T kSigma = T(1e10);
+    const int n = n_;
+    ex_.forEach(n + 1, [&](int k) {
+      wk_.w[k] = wk_.wt[k];
+      if (k < n) wk_.lam[k] = wk_.lam[k] + alpha * wk_.dl[k];
+      const T u = wk_.w[k].template ve<3>();
+      wk_.zl[k] = clampZ(wk_.zl[k] + alphaZ * wk_.dzl[k], u + T(1), mu, kSigma);
+      wk_.zu[k] = clampZ(wk_.zu[k] + alphaZ * wk_.dzu[k], T(1) - u, mu, kSigma);
+    });
+    h_ = ht_;
+    zh_ = clampZ(zh_ + alphaZ * dzh_, h_ - prob_.hMin, mu, kSigma);
+  }
+
+  GTO_HD_INLINE static T clampZ(T z, T s, T mu, T kSigma) {
+    return gto::max(gto::min(z, kSigma * mu / s), mu / (kSigma * s));
+  }
+
+  /// True when the gradient of ||c||^2 / 2 (J^T c) is tiny compared with ||c||.
+  GTO_HD bool stationaryInfeasibility(T primal) {
+    evaluate(wk_.w, false);
+    const T gh = gradient(wk_.c, true, false);
+    const T g = maxOf(n_ + 1, [&](int k) {
+      T gk = T(0);
+      GTO_UNROLL
+      for (int i = 0; i < 4; ++i)
+        if (!fixedVar(k, i)) gk = gto::max(gk, gto::abs(wk_.gw[k][i]));
+      return Vector<T, 1>(gk);
+    });
+    return gto::max(g, gto::abs(gh)) <= T(1e-6) * primal;
+  }
+
+  const Exec& ex_;
+  DubinsBlockProblem<T> prob_;
+  DubinsBlockOptions<T> opt_;
+  Work wk_;
+  int n_;
+  int fc_ = 0;  ///< filter entries in use
+  T h_ = T(0), zh_ = T(0), ht_ = T(0), dh_ = T(0), dzh_ = T(0), dhSolve_ = T(0);
+  T h88_ = T(0), gh_ = T(0), dcorner_ = T(0), rh_ = T(0), c1_ = T(0);
+  T curvQuad_ = T(0), curvNorm_ = T(0), curvLam_ = T(0);
+  T thetaMax_ = T(0), thetaMin_ = T(0);
+};
+
+}  // namespace gto

@@ -1,0 +1,76 @@
+#!/usr/bin/env python3
+"""Plots the seed's three figures from bench_trajopt JSON files (python3-matplotlib).
+
+usage: scripts/plot_bench.py OUT_DIR FILE.json [FILE.json ...]
+Rows of all files are merged; a (figure, backend, N, batch) seen twice keeps the last.
+Writes OUT_DIR/fig1_one_pair.png, fig2_ten_pairs.png, fig3_batch.png.
+"""
+import json
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+
+def load(paths):
+    rows, meta = {}, []
+    for p in paths:
+        with open(p) as f:
+            j = json.load(f)
+        meta.append(j)
+        for r in j.get("rows", []):
+            rows[(r["figure"], r["backend"], r["intervals"], r["batch"])] = r
+    return list(rows.values()), meta
+
+
+def series(rows, figure, key_x, key_y):
+    out = {}
+    for r in rows:
+        if r["figure"] != figure:
+            continue
+        out.setdefault(r["backend"], []).append((r[key_x], r[key_y]))
+    return {b: sorted(v) for b, v in out.items()}
+
+
+def plot(rows, figure, key_x, key_y, xlabel, ylabel, title, path, scale_y=1.0):
+    s = series(rows, figure, key_x, key_y)
+    if not s:
+        return False
+    fig, ax = plt.subplots(figsize=(6.4, 4.4))
+    for backend, pts in sorted(s.items()):
+        ax.plot([p[0] for p in pts], [p[1] * scale_y for p in pts], marker="o", label=backend)
+    ax.set_xscale("log", base=2 if key_x == "intervals" else 10)
+    ax.set_yscale("log")
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.set_title(title)
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return True
+
+
+def main():
+    if len(sys.argv) < 3:
+        sys.exit(__doc__)
+    out, paths = sys.argv[1], sys.argv[2:]
+    rows, meta = load(paths)
+    where = ", ".join(sorted({m.get("gpu") or m.get("cpu", "?") for m in meta}))
+    made = [
+        plot(rows, "1", "intervals", "median_s", "intervals N", "runtime [ms]", "Fig. 1: one pair (" + where + ")",
+             out + "/fig1_one_pair.png", 1e3),
+        plot(rows, "2", "intervals", "per_edge_ms", "intervals N", "runtime per edge [ms]",
+             "Fig. 2: ten pairs, average", out + "/fig2_ten_pairs.png"),
+        plot(rows, "3", "batch", "edges_per_s", "batch size", "edges / s", "Fig. 3: N = 200, throughput",
+             out + "/fig3_batch.png"),
+    ]
+    if not any(made):
+        sys.exit("plot_bench.py: no rows in " + " ".join(paths))
+
+
+if __name__ == "__main__":
+    main()

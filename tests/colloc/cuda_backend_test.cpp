@@ -1,0 +1,218 @@
+// The CUDA backend against the CPU serial reference: same statuses, double costs within
+// 1e-9 relative and float within 1e-4, bit-identical across runs; the optimality test of
+// the CPU solver through the GPU; bad edges inside a batch; N above the shared-memory
+// limit; a batch of 10^6 edges through the chunked pipeline. Skips without a GPU, except
+// the test that constructing the backend without one says so.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "colloc/optimality_check.h"
+#include "colloc/test_pairs.h"
+#include "cuda/cuda_backend.h"
+#include "gto/colloc/backend.h"
+
+namespace {
+
+using gto::EdgeQuery;
+using gto::EdgeResult;
+using gto::EdgeStatus;
+
+#define GTO_REQUIRE_GPU()                                                       \
+  do {                                                                          \
+    if (gto::CudaBackend::deviceCount() == 0) GTEST_SKIP() << "no CUDA device"; \
+  } while (0)
+
+const std::vector<gto::DubinsCar> kCars{{1.5, 2.0}, {1.0, 1.0}};
+
+/// Same status everywhere; converged costs within rel; iterations reported alike.
+void expectAgree(const std::vector<EdgeResult>& gpu, const std::vector<EdgeResult>& cpu, double rel,
+                 const std::string& what) {
+  ASSERT_EQ(gpu.size(), cpu.size());
+  int same = 0;
+  for (std::size_t i = 0; i < gpu.size(); ++i) {
+    ASSERT_EQ(gpu[i].status, cpu[i].status) << what << " edge " << i << ": " << gpu[i].message << " / "
+                                             << cpu[i].message;
+    if (gpu[i].status != EdgeStatus::kConverged) continue;
+    EXPECT_NEAR(gpu[i].cost, cpu[i].cost, rel * cpu[i].cost) << what << " edge " << i;
+    EXPECT_LE(gpu[i].maxDefect, 10 * std::max(cpu[i].maxDefect, 1e-9)) << what << " edge " << i;
+    same += gpu[i].iterations == cpu[i].iterations;
+  }
+  std::printf("%s: %zu edges agree; same iteration count on %d\n", what.c_str(), gpu.size(), same);
+}
+
+void expectBitIdentical(const std::vector<EdgeResult>& a, const std::vector<EdgeResult>& b) {
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    ASSERT_EQ(a[i].status, b[i].status) << i;
+    EXPECT_EQ(a[i].cost, b[i].cost) << i;
+    EXPECT_EQ(a[i].tf, b[i].tf) << i;
+    EXPECT_EQ(a[i].totalIterations, b[i].totalIterations) << i;
+    EXPECT_EQ(a[i].trajectory.controls, b[i].trajectory.controls) << i;
+  }
+}
+
+TEST(CudaBackend, WithoutGpuConstructionSaysSo) {
+  if (gto::CudaBackend::deviceCount() > 0) GTEST_SKIP() << "a CUDA device is present";
+  try {
+    gto::CudaBackend b;
+    FAIL() << "constructed without a device";
+  } catch (const gto::CudaUnavailable& e) {
+    EXPECT_NE(std::string(e.what()).find("CUDA"), std::string::npos) << e.what();
+  }
+}
+
+TEST(CudaBackend, AgreesWithCpuSerialAndRepeatsBitForBit) {
+  GTO_REQUIRE_GPU();
+  gto::CudaBackend gpu;
+  gto::CpuParallelBackend cpu;  // bit-identical to CpuSerial (tested), faster
+  std::printf("device: %s\n", gpu.deviceName().c_str());
+  auto qs = gto::test::randomPairs(60, 4242u, 2.0);
+  for (std::size_t i = 0; i < qs.size(); i += 3) qs[i].car = 1;
+  for (int n : {8, 32, 37, 200}) {
+    for (auto prec : {gto::Precision::kDouble, gto::Precision::kFloat}) {
+      gto::SolveOptions opt;
+      opt.intervals = n;
+      opt.precision = prec;
+      const bool isFloat = prec == gto::Precision::kFloat;
+      const auto info = gpu.kernelInfo(opt);
+      std::printf("N = %d %s: %d threads, %zu B workspace (%s), %d blocks/SM, %d registers, %zu B local\n", n,
+                  isFloat ? "float" : "double", info.threads, info.workBytes,
+                  info.sharedWorkspace ? "shared" : "global", info.blocksPerSm, info.registers, info.localBytes);
+      const auto a = gpu.solve(qs, kCars, opt);
+      const auto b = gpu.solve(qs, kCars, opt);
+      const auto ref = cpu.solve(qs, kCars, opt);
+      expectAgree(a, ref, isFloat ? 1e-4 : 1e-9, "N = " + std::to_string(n) + (isFloat ? " float" : " double"));
+      expectBitIdentical(a, b);
+    }
+  }
+}
+
+// Small enough for compute-sanitizer's memcheck, racecheck and synccheck: odd N with fewer
+// knots than threads and more, float and double, and the global-memory workspace.
+TEST(CudaBackend, SmallBatchForSanitizers) {
+  GTO_REQUIRE_GPU();
+  gto::CudaBackend gpu;
+  gto::CpuSerialBackend cpu;
+  const auto qs = gto::test::randomPairs(3, 17u, 2.0);
+  for (int n : {9, 71, 1024}) {
+    for (auto prec : {gto::Precision::kDouble, gto::Precision::kFloat}) {
+      gto::SolveOptions opt;
+      opt.intervals = n;
+      opt.starts = n > 100 ? 1 : 3;
+      opt.precision = prec;
+      const bool isFloat = prec == gto::Precision::kFloat;
+      expectAgree(gpu.solve(qs, kCars, opt), cpu.solve(qs, kCars, opt), isFloat ? 1e-4 : 1e-9,
+                  "sanitizer batch N = " + std::to_string(n) + (isFloat ? " float" : " double"));
+    }
+  }
+}
+
+TEST(CudaBackend, GlobalWorkspaceAtLargeNGradedMeshAndChordCost) {
+  GTO_REQUIRE_GPU();
+  gto::CudaBackend gpu;
+  gto::CpuParallelBackend cpu;
+  const auto qs = gto::test::randomPairs(8, 31u, 2.0);
+  gto::SolveOptions opt;
+  opt.intervals = 1024;
+  opt.starts = 2;
+  const auto info = gpu.kernelInfo(opt);
+  EXPECT_FALSE(info.sharedWorkspace) << info.workBytes << " B fit in shared memory: the global path is untested";
+  expectAgree(gpu.solve(qs, kCars, opt), cpu.solve(qs, kCars, opt), 1e-9, "N = 1024");
+  gto::SolveOptions graded;
+  graded.intervals = 30;
+  graded.cost = gto::CostKind::kChordLength;
+  for (int j = 0; j < graded.intervals; ++j) graded.intervalFractions.push_back(1.0 + 0.5 * std::sin(0.7 * j));
+  expectAgree(gpu.solve(qs, kCars, graded), cpu.solve(qs, kCars, graded), 1e-9, "graded chord");
+}
+
+TEST(CudaBackend, DubinsOptimalityThousandPairs) {
+  GTO_REQUIRE_GPU();
+  gto::CudaBackend gpu;
+  gto::test::checkOptimality(gpu, 1000);
+}
+
+TEST(CudaBackend, BadInputInsideABatchLeavesTheOthersAlone) {
+  GTO_REQUIRE_GPU();
+  gto::CudaBackend gpu;
+  const auto good = gto::test::randomPairs(10, 8u, 2.0);
+  std::vector<EdgeQuery> mixed;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (std::size_t i = 0; i < good.size(); ++i) {
+    mixed.push_back(good[i]);
+    EdgeQuery bad = good[i];
+    if (i % 3 == 0) bad.start[1] = nan;
+    if (i % 3 == 1) bad.goal = bad.start;
+    if (i % 3 == 2) bad.car = 7;
+    mixed.push_back(bad);
+  }
+  gto::SolveOptions opt;
+  opt.intervals = 32;
+  const auto alone = gpu.solve(good, kCars, opt);
+  const auto res = gpu.solve(mixed, kCars, opt);
+  for (std::size_t i = 0; i < good.size(); ++i) {
+    EXPECT_EQ(res[2 * i + 1].status, EdgeStatus::kBadInput) << i;
+    EXPECT_FALSE(res[2 * i + 1].message.empty());
+    EXPECT_EQ(res[2 * i].status, alone[i].status);
+    EXPECT_EQ(res[2 * i].cost, alone[i].cost) << i;
+    EXPECT_EQ(res[2 * i].trajectory.controls, alone[i].trajectory.controls) << i;
+  }
+  // Only bad edges, and an empty batch.
+  const std::vector<EdgeQuery> onlyBad{mixed[1], mixed[3]};
+  for (const auto& r : gpu.solve(onlyBad, kCars, opt)) EXPECT_EQ(r.status, EdgeStatus::kBadInput);
+  EXPECT_TRUE(gpu.solve(std::vector<EdgeQuery>{}, kCars, opt).empty());
+  EXPECT_THROW(gpu.solve(good, std::vector<gto::DubinsCar>{}, opt), std::invalid_argument);
+  opt.intervals = 1;
+  EXPECT_THROW(gpu.solve(good, kCars, opt), std::invalid_argument);
+}
+
+TEST(CudaBackend, SmallChunksPipelineAndAsyncSubmit) {
+  GTO_REQUIRE_GPU();
+  gto::CudaBackend gpu;
+  const auto qs = gto::test::randomPairs(50, 5u, 2.0);
+  gto::SolveOptions opt;
+  opt.intervals = 24;
+  const auto whole = gpu.solve(qs, kCars, opt);
+  gpu.setChunkStarts(10);  // one edge (7 starts) a chunk: 50 chunks over the two streams
+  expectBitIdentical(gpu.solve(qs, kCars, opt), whole);
+  gpu.setChunkStarts(0);
+  auto future = gpu.submit(qs, kCars, opt);
+  expectBitIdentical(future.get(), whole);
+}
+
+TEST(CudaBackend, MillionEdgeBatchIsChunkedAndCorrect) {
+  GTO_REQUIRE_GPU();
+  gto::CudaBackend gpu;
+  const int count = 1000000;
+  const auto qs = gto::test::randomPairs(count, 1234567u, 2.0);
+  gto::SolveOptions opt;
+  opt.intervals = 16;
+  opt.starts = 1;
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto res = gpu.solve(qs, kCars, opt);
+  const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  ASSERT_EQ(res.size(), std::size_t(count));
+  int converged = 0;
+  for (const auto& r : res) converged += r.status == EdgeStatus::kConverged;
+  std::printf("10^6 edges, N = 16, one start: %d converged, %.2f s end to end\n", converged, sec);
+  // Every status is a real one; a sample against the CPU reference.
+  std::vector<EdgeQuery> sample;
+  std::vector<EdgeResult> gpuSample;
+  std::mt19937 rng(3);
+  for (int i = 0; i < 400; ++i) {
+    const std::size_t k = rng() % count;
+    sample.push_back(qs[k]);
+    gpuSample.push_back(res[k]);
+  }
+  expectAgree(gpuSample, gto::CpuParallelBackend().solve(sample, kCars, opt), 1e-9, "10^6 sample");
+  for (const auto& r : res) ASSERT_NE(r.status, EdgeStatus::kNotSolved);
+  EXPECT_GE(converged, count / 2);
+}
+
+}  // namespace
