@@ -43,7 +43,8 @@ struct CudaBlockExec {
     GTO_UNROLL
     for (int i = 0; i < W; ++i) partial[threadIdx.x * W + i] = acc[i];
     __syncthreads();
-    const Vector<T, W> res = CpuBlockExec::foldPartials<T, W>(int(blockDim.x), partial, comb);
+    const int used = count < int(blockDim.x) ? count : int(blockDim.x);
+    const Vector<T, W> res = CpuBlockExec::foldPartials<T, W>(used, partial, comb);
     __syncthreads();  // partial is reused by the next reduction
     return res;
 #else

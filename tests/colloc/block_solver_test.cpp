@@ -91,7 +91,7 @@ TEST(DubinsBlockSolver, WorkspaceLayoutIsAlignedAndDisjoint) {
       const void* p;
       std::size_t size;
     };
-    const std::vector<Range> ranges{{w.D, k * sizeof(*w.D)},      {w.L, k * sizeof(*w.L)},
+    const std::vector<Range> ranges{{w.L, k * sizeof(*w.L)},
                                     {w.U, k * sizeof(*w.U)},      {w.P, k * sizeof(*w.P)},
                                     {w.r, k * sizeof(*w.r)},      {w.bcol, k * sizeof(*w.bcol)},
                                     {w.rhs0, k * sizeof(*w.rhs0)}, {w.jac, j * sizeof(*w.jac)},

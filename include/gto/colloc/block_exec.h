@@ -41,7 +41,7 @@ class CpuBlockExec {
     }
   }
   /// Fold of item(k) over k < count with comb(acc, v), ordered as in the kernel; partial
-  /// holds threads() * W scalars of workspace.
+  /// holds threads() * W scalars of workspace; count >= 1.
   template <typename T, int W, typename Item, typename Comb>
   Vector<T, W> reduce(int count, const Vector<T, W>& init, T* partial, Item&& item, Comb&& comb) const {
     for (int i = 0; i < threads_; ++i) {
@@ -50,7 +50,7 @@ class CpuBlockExec {
       for (int k = t; k < count; k += threads_) comb(acc, item(k));
       for (int c = 0; c < W; ++c) partial[t * W + c] = acc[c];
     }
-    return foldPartials<T, W>(threads_, partial, comb);
+    return foldPartials<T, W>(count < threads_ ? count : threads_, partial, comb);
   }
   /// f once.
   template <typename F>
@@ -58,13 +58,16 @@ class CpuBlockExec {
     f();
   }
 
-  /// The common fold of the partials, partial[0] first (CPU and GPU share it).
+  /// The common fold of the partials, partial[0] first (CPU and GPU share it). Only the
+  /// first min(threads, count) partials hold items (callers pass that as used, at least 1);
+  /// the others are init, which the solver's folds (sums from 0, maxima of magnitudes from
+  /// 0, minima of fractions from 1) leave unchanged, so skipping them is exact.
   template <typename T, int W, typename Comb>
-  GTO_HD static Vector<T, W> foldPartials(int threads, const T* partial, Comb&& comb) {
+  GTO_HD static Vector<T, W> foldPartials(int used, const T* partial, Comb&& comb) {
     Vector<T, W> res;
     GTO_UNROLL
     for (int i = 0; i < W; ++i) res[i] = partial[i];
-    for (int t = 1; t < threads; ++t) {
+    for (int t = 1; t < used; ++t) {
       Vector<T, W> v;
       GTO_UNROLL
       for (int i = 0; i < W; ++i) v[i] = partial[t * W + i];

@@ -33,7 +33,6 @@
 
 #include <cstddef>
 #include <cstdint>
-#include <new>
 #include <type_traits>
 
 #include "gto/colloc/block_exec.h"
@@ -146,10 +145,11 @@ struct DubinsBlockWork {
   Vector<T, 3>* socC = nullptr;    ///< defects at the last trial point
   Matrix<T, 3, kDubinsLocalVars>* jac = nullptr;  ///< defect Jacobians at the iterate
   DubinsHessParts<T>* hp = nullptr;               ///< Hessian parts at the iterate
-  Block* D = nullptr;    ///< diagonal blocks (reduced in place by the factorization)
   Block* L = nullptr;    ///< coupling of block k with its left neighbour (reduced in place)
   Block* U = nullptr;    ///< coupling with the right neighbour, kept at elimination
-  Lu<T, kDubinsKktBlock>* P = nullptr;  ///< LU of each block at its elimination
+  /// Diagonal block k: assembled into P[k].storage(), reduced there while block k is kept,
+  /// factored in place when it is eliminated.
+  Lu<T, kDubinsKktBlock>* P = nullptr;
   BVec* bcol = nullptr;  ///< border column (the h entries)
   BVec* rhs0 = nullptr;  ///< right-hand side of the last assembly
   Matrix<T, kDubinsKktBlock, 2>* r = nullptr;  ///< right-hand sides, solved in place
@@ -168,7 +168,6 @@ struct DubinsBlockWork {
     };
     DubinsBlockWork w;
     const std::size_t k = std::size_t(n) + 1, j = std::size_t(n);
-    take(w.D, k);
     take(w.L, k);
     take(w.U, k);
     take(w.P, k);
@@ -542,7 +541,7 @@ class DubinsBlockSolver {
   GTO_HD void assemble(T mu, T deltaW, T deltaC, bool ls) {
     const int n = n_;
     ex_.forEach(n + 1, [&](int k) {
-      Block& D = wk_.D[k];
+      Block& D = wk_.P[k].storage();
       Block& L = wk_.L[k];
       BVec b = BVec::zero();
       BVec rh = BVec::zero();
@@ -676,7 +675,7 @@ class DubinsBlockSolver {
         } else {
           U = Block::zero();
         }
-        new (&wk_.P[i]) Lu<T, kB>(wk_.D[i], kPivotTol);
+        wk_.P[i].factorInPlace(kPivotTol);
         return Vector<T, 1>(wk_.P[i].ok() ? T(1) : T(0));
       });
       if (!(okAll > T(0))) return false;
@@ -695,7 +694,7 @@ class DubinsBlockSolver {
             const int o = e + s;
             y = y + transposeTimes(wk_.L[o], solveColumn(wk_.P[o], wk_.L[o], c));
           }
-          Block& D = wk_.D[e];
+          Block& D = wk_.P[e].storage();
           GTO_UNROLL
           for (int i = 0; i < kB; ++i) D(i, c) -= y[i];
         } else if (e >= 2 * s) {
@@ -709,7 +708,7 @@ class DubinsBlockSolver {
       });
     }
     const T ok0 = minOf(1, T(1), [&](int) {
-      new (&wk_.P[0]) Lu<T, kB>(wk_.D[0], kPivotTol);
+      wk_.P[0].factorInPlace(kPivotTol);
       return Vector<T, 1>(wk_.P[0].ok() ? T(1) : T(0));
     });
     return ok0 > T(0);

@@ -31,7 +31,15 @@ class Lu {
   GTO_HD_INLINE Lu() : swapParity_(false), pivotRatio_(T(0)), status_(FactorStatus::kSingular) {}
 
   /// Factors a; reports kSingular when a pivot is below relTol times the largest |a_ij|.
-  GTO_HD explicit Lu(const Matrix<T, N, N>& a, T relTol = kDefaultRelTol) : lu_(a) {
+  GTO_HD explicit Lu(const Matrix<T, N, N>& a, T relTol = kDefaultRelTol) : lu_(a) { factorInPlace(relTol); }
+
+  /// The matrix to factor, for filling in place (then factorInPlace()); after it, the factors.
+  /// Saves a copy where the object lives in memory that is scarce (a kernel's shared memory).
+  GTO_HD_INLINE Matrix<T, N, N>& storage() { return lu_; }
+
+  /// Factors what storage() holds, in place; same result as constructing from it.
+  GTO_HD_INLINE void factorInPlace(T relTol = kDefaultRelTol) {
+    const Matrix<T, N, N>& a = lu_;
     // The pivot tolerance's scale, and a sum that is inf or NaN iff some entry is: a NaN
     // need not reach a pivot (pivot search skips it), so it is caught here.
     T maxAbsA = T(0), sumAbsA = T(0);
