@@ -55,10 +55,12 @@ struct CudaBlockExec {
     return init;
 #endif
   }
-  /// f on thread 0, then a barrier.
+  /// f on thread 0, between two barriers: f may overwrite what the other threads read
+  /// since the last phase (found by racecheck: the line-search filter, shifted when full).
   template <typename F>
   GTO_HD_INLINE void single(F&& f) const {
 #if defined(__CUDA_ARCH__)
+    __syncthreads();
     if (threadIdx.x == 0) f();
     __syncthreads();
 #else

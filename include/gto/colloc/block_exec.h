@@ -10,7 +10,8 @@
 ///                              land in partial[t * W ..]; every thread then folds partial[0],
 ///                              partial[1], ... in that order, so the result (returned to all)
 ///                              is the same on the GPU and here, bit for bit up to FMA
-///   single(f)                  f once (thread 0), e.g. a write to shared state
+///   single(f)                  f once (thread 0) between two barriers, e.g. a write to
+///                              shared state that other threads read in the previous phase
 ///   threads()                  T, the block size the reductions are ordered by
 /// Control flow between phases depends only on reduction results, so it is uniform across
 /// the block. The CUDA twin (cuda/block_exec_cuda.cuh) runs the same phases with
