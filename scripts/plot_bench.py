@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """Plots the seed's three figures from bench_trajopt JSON files (python3-matplotlib).
 
 usage: scripts/plot_bench.py OUT_DIR FILE.json [FILE.json ...]
