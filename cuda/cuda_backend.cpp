@@ -151,7 +151,7 @@ struct CudaBackend::Impl {
 
   template <typename T>
   void solve(Span<const EdgeQuery> edges, Span<const DubinsCar> cars, const SolveOptions& opt,
-             std::size_t chunkStarts, EdgeResult* out);
+             std::size_t chunkStarts, int blockThreads, EdgeResult* out);
 };
 
 int CudaBackend::deviceCount() {
@@ -197,8 +197,8 @@ CudaKernelInfo CudaBackend::kernelInfo(const SolveOptions& opt) {
   GTO_CUDA_CHECK(cudaSetDevice(impl_->device));
   const bool isFloat = opt.precision == Precision::kFloat;
   const cuda::DubinsKernelShape s =
-      isFloat ? cuda::dubinsKernelShape<float>(opt.intervals, dubinsBlockOptions<float>(opt).filterCap)
-              : cuda::dubinsKernelShape<double>(opt.intervals, dubinsBlockOptions<double>(opt).filterCap);
+      isFloat ? cuda::dubinsKernelShape<float>(opt.intervals, dubinsBlockOptions<float>(opt).filterCap, blockThreads_)
+              : cuda::dubinsKernelShape<double>(opt.intervals, dubinsBlockOptions<double>(opt).filterCap, blockThreads_);
   CudaKernelInfo info;
   info.threads = s.threads;
   info.workBytes = s.workBytes;
@@ -218,10 +218,18 @@ std::vector<EdgeResult> CudaBackend::solve(Span<const EdgeQuery> edges, Span<con
   const std::lock_guard<std::mutex> turn(mutex_);
   GTO_CUDA_CHECK(cudaSetDevice(impl_->device));
   if (opt.precision == Precision::kFloat)
-    impl_->solve<float>(edges, cars, opt, chunkStarts_, out.data());
+    impl_->solve<float>(edges, cars, opt, chunkStarts_, blockThreads_, out.data());
   else
-    impl_->solve<double>(edges, cars, opt, chunkStarts_, out.data());
+    impl_->solve<double>(edges, cars, opt, chunkStarts_, blockThreads_, out.data());
   return out;
+}
+
+void CudaBackend::setBlockThreads(int threads) {
+  if (threads != 0 && (threads < 32 || threads > 256 || threads % 32 != 0))
+    throw std::invalid_argument("CudaBackend::setBlockThreads(" + std::to_string(threads) +
+                                "): 0 or a multiple of 32 in 32..256");
+  const std::lock_guard<std::mutex> turn(mutex_);
+  blockThreads_ = threads;
 }
 
 CudaSolveTimings CudaBackend::lastTimings() {
@@ -237,7 +245,7 @@ std::future<std::vector<EdgeResult>> CudaBackend::submit(std::vector<EdgeQuery> 
 
 template <typename T>
 void CudaBackend::Impl::solve(Span<const EdgeQuery> edges, Span<const DubinsCar> cars, const SolveOptions& opt,
-                              std::size_t chunkStarts, EdgeResult* out) {
+                              std::size_t chunkStarts, int blockThreads, EdgeResult* out) {
   // A call that threw may have left chunks in flight: wait for them and drop them.
   for (Slot& slot : slots) {
     if (!slot.busy) continue;
@@ -246,7 +254,7 @@ void CudaBackend::Impl::solve(Span<const EdgeQuery> edges, Span<const DubinsCar>
   }
   const int n = opt.intervals;
   const DubinsBlockOptions<T> bopt = dubinsBlockOptions<T>(opt);
-  const cuda::DubinsKernelShape shape = cuda::dubinsKernelShape<T>(n, bopt.filterCap);
+  const cuda::DubinsKernelShape shape = cuda::dubinsKernelShape<T>(n, bopt.filterCap, blockThreads);
   // Chunks of at most ~256 MB of buffers (or what was asked), whole edges each.
   const ChunkLayout<T> one(1, n);
   if (chunkStarts == 0)

@@ -74,6 +74,10 @@ class CudaBackend final : public SteerBackend {
   std::string deviceName() const;
   /// Largest number of starts one chunk takes (0: chosen from device memory, the default).
   void setChunkStarts(std::size_t starts) { chunkStarts_ = starts; }
+  /// Threads per block (0: dubinsBlockThreads(N), the default). For tuning only: the CPU
+  /// backends order their reductions by the default, so other values agree with them only
+  /// to rounding, not bit for bit. Throws std::invalid_argument outside 0, 32..256 by 32.
+  void setBlockThreads(int threads);
 
   /// Number of usable CUDA devices (0 without GPU or driver; never throws).
   static int deviceCount();
@@ -83,6 +87,7 @@ class CudaBackend final : public SteerBackend {
   std::unique_ptr<Impl> impl_;
   std::mutex mutex_;
   std::size_t chunkStarts_ = 0;
+  int blockThreads_ = 0;
 };
 
 }  // namespace gto

@@ -44,9 +44,9 @@ __global__ void __launch_bounds__(256, 1) dubinsSolveKernel(const DubinsKernelAr
 }  // namespace
 
 template <typename T>
-DubinsKernelShape dubinsKernelShape(int n, int filterCap) {
+DubinsKernelShape dubinsKernelShape(int n, int filterCap, int threads) {
   DubinsKernelShape s;
-  s.threads = dubinsBlockThreads(n);
+  s.threads = threads > 0 ? threads : dubinsBlockThreads(n);
   s.workBytes = DubinsBlockWork<T>::layout(nullptr, n, s.threads, filterCap, nullptr);
   int dev = 0, optin = 0;
   GTO_CUDA_CHECK(cudaGetDevice(&dev));
@@ -78,8 +78,8 @@ void launchDubinsKernel(const DubinsKernelArgs<T>& a, const DubinsKernelShape& s
   GTO_CUDA_CHECK(cudaGetLastError());
 }
 
-template DubinsKernelShape dubinsKernelShape<double>(int, int);
-template DubinsKernelShape dubinsKernelShape<float>(int, int);
+template DubinsKernelShape dubinsKernelShape<double>(int, int, int);
+template DubinsKernelShape dubinsKernelShape<float>(int, int, int);
 template void launchDubinsKernel<double>(const DubinsKernelArgs<double>&, const DubinsKernelShape&, cudaStream_t);
 template void launchDubinsKernel<float>(const DubinsKernelArgs<float>&, const DubinsKernelShape&, cudaStream_t);
 

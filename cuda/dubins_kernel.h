@@ -47,9 +47,9 @@ struct DubinsKernelShape {
 };
 
 /// The shape of launches for n intervals on the current device (sets the kernel's shared
-/// memory attribute when the workspace fits).
+/// memory attribute when the workspace fits); threads = 0: dubinsBlockThreads(n).
 template <typename T>
-DubinsKernelShape dubinsKernelShape(int n, int filterCap);
+DubinsKernelShape dubinsKernelShape(int n, int filterCap, int threads = 0);
 
 /// Launches the kernel for a.count problems on stream with shape (grid chosen here:
 /// one block per problem with shared workspace, resident blocks otherwise).

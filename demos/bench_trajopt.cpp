@@ -170,7 +170,7 @@ int main(int argc, char** argv) try {
   std::string ns = "8,16,32,64,128,256,512,1024", batches = "1,10,100,1000", backends = "serial,parallel";
   std::string json, label, precision = "double";
   int reps = 5, starts = gto::kMaxStarts, batchN = 200, pairsFig2 = 10;
-  int latencyBatch = 1000, latencyN = 32, latencyReps = 0;
+  int latencyBatch = 1000, latencyN = 32, latencyReps = 0, cudaThreads = 0;
   unsigned seed = 1, threads = 0;
   po::options_description desc(
       "bench_trajopt: runtime of the batched Dubins collocation solver per backend (the seed's figures 1-3).\n"
@@ -192,6 +192,8 @@ int main(int argc, char** argv) try {
        "solve() calls timed for the latency percentiles (0: no latency run)")
       ("latency-batch", po::value(&latencyBatch)->default_value(latencyBatch), "batch size of the latency run")
       ("latency-intervals", po::value(&latencyN)->default_value(latencyN), "N of the latency run")
+      ("cuda-threads", po::value(&cudaThreads)->default_value(cudaThreads),
+       "threads per block of the cuda backend (0: its default; tuning only)")
       ("json", po::value(&json), "write results to this JSON file")
       ("label", po::value(&label), "free text stored in the JSON (e.g. the commit)");
   po::variables_map vm;
@@ -227,6 +229,9 @@ int main(int argc, char** argv) try {
     for (const auto& name : parseNames(backends)) {
       try {
         bes.push_back(gto::demo::makeBackend(name, threads));
+#ifdef GTO_HAVE_CUDA_BACKEND
+        if (auto* cu = dynamic_cast<gto::CudaBackend*>(bes.back().get())) cu->setBlockThreads(cudaThreads);
+#endif
       } catch (const std::invalid_argument& e) {
         throw UsageError{e.what()};
       }
@@ -301,6 +306,7 @@ int main(int argc, char** argv) try {
       j["reps"] = reps;
       j["seed"] = seed;
       j["gpu"] = gpuName;
+      j["cuda_threads"] = cudaThreads;
       j["kernels"] = kernels;
       for (const auto& l : latencies)
         j["latency"].push_back({{"backend", l.backend}, {"intervals", l.intervals}, {"batch", l.batch},
