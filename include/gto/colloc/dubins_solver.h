@@ -82,9 +82,12 @@ template <typename T>
 class DubinsIpSolver {
  public:
   /// Takes tolerances and limits from opt (floats: tolerances clamped to kFloatTolFloor).
-  /// threads = 0: the kernel's block size for each N; reversed: see CpuBlockExec (tests).
-  explicit DubinsIpSolver(const SolveOptions& opt, int threads = 0, bool reversed = false)
-      : opt_(dubinsBlockOptions<T>(opt)), threads_(threads), reversed_(reversed) {}
+  /// threads = 0: the kernel's block size for each N; reversed: see CpuBlockExec (tests);
+  /// filterCap > 0 overrides the line-search filter's capacity (tests of a full filter).
+  explicit DubinsIpSolver(const SolveOptions& opt, int threads = 0, bool reversed = false, int filterCap = 0)
+      : opt_(dubinsBlockOptions<T>(opt)), threads_(threads), reversed_(reversed) {
+    if (filterCap > 0) opt_.filterCap = filterCap;
+  }
 
   /// Solves nlp from the primal guess in x (w, h; multipliers are initialized here).
   /// On return x holds the last iterate, whatever the status.
