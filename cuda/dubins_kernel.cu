@@ -12,9 +12,10 @@ namespace {
 
 /// At most 256 threads (dubinsBlockThreads' cap) and one block per SM at least: lets ptxas
 /// budget 255 registers a thread (with only the first bound it capped float at 128 and
-/// spilled). Float: 238 registers, no stack frame. Double: 255 registers and a 24-byte stack
-/// frame (36 bytes of spill stores) as of this commit: exempt in tests/resources until the
-/// evaluation phase needs fewer registers (the resources ctest lists it as exempt).
+/// spilled). Float: no stack frame. Double: 255 registers and a 24-byte stack frame (spill
+/// stores) as of 9fcbfba: exempt in tests/resources until the solver needs fewer registers
+/// (the resources ctest lists it as exempt). cudaFuncGetAttributes reports 255 registers
+/// for both on the H100 (CudaBackend::kernelInfo).
 template <typename T>
 __global__ void __launch_bounds__(256, 1) dubinsSolveKernel(const DubinsKernelArgs<T> a) {
   extern __shared__ __align__(16) unsigned char smem[];
