@@ -211,8 +211,7 @@ CudaKernelInfo CudaBackend::kernelInfo(const SolveOptions& opt) {
 
 std::vector<EdgeResult> CudaBackend::solve(Span<const EdgeQuery> edges, Span<const DubinsCar> cars,
                                            const SolveOptions& opt) {
-  validateSolveOptions(opt);
-  if (cars.empty()) throw std::invalid_argument("the car table is empty");
+  validateBatch(cars, opt);
   std::vector<EdgeResult> out(edges.size());
   if (edges.empty()) return out;
   const std::lock_guard<std::mutex> turn(mutex_);

@@ -9,12 +9,12 @@
 
 namespace gto {
 
-namespace {
-
-void checkBatch(Span<const DubinsCar> cars, const SolveOptions& opt) {
+void validateBatch(Span<const DubinsCar> cars, const SolveOptions& opt) {
   validateSolveOptions(opt);
   if (cars.empty()) throw std::invalid_argument("the car table is empty");
 }
+
+namespace {
 
 /// Solves edges [begin, end) into out with a solver of the requested precision.
 template <typename T>
@@ -27,7 +27,7 @@ void solveRange(Span<const EdgeQuery> edges, Span<const DubinsCar> cars, const S
 
 std::vector<EdgeResult> CpuSerialBackend::solve(Span<const EdgeQuery> edges, Span<const DubinsCar> cars,
                                                 const SolveOptions& opt) {
-  checkBatch(cars, opt);
+  validateBatch(cars, opt);
   std::vector<EdgeResult> out(edges.size());
   if (opt.precision == Precision::kFloat) {
     DubinsIpSolver<float> solver(opt);
@@ -89,7 +89,7 @@ void CpuParallelBackend::runJob(const std::function<void(unsigned)>& job) {
 
 std::vector<EdgeResult> CpuParallelBackend::solve(Span<const EdgeQuery> edges, Span<const DubinsCar> cars,
                                                   const SolveOptions& opt) {
-  checkBatch(cars, opt);
+  validateBatch(cars, opt);
   std::vector<EdgeResult> out(edges.size());
   if (edges.empty()) return out;
   const std::lock_guard<std::mutex> turn(solveMutex_);

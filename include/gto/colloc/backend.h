@@ -16,6 +16,10 @@
 
 namespace gto {
 
+/// The batch-level checks every backend makes before solving: validateSolveOptions and a
+/// non-empty car table; throws std::invalid_argument.
+void validateBatch(Span<const DubinsCar> cars, const SolveOptions& opt);
+
 /// A batch solver of Dubins edges.
 class SteerBackend {
  public:
