@@ -35,8 +35,10 @@ struct UsageError {
   std::string message;
 };
 
+/// Comma-separated integers in lo..hi; "none" is the empty list (that figure is skipped).
 std::vector<int> parseList(const std::string& s, const char* what, int lo, int hi) {
   std::vector<int> out;
+  if (s == "none") return out;
   std::stringstream in(s);
   std::string tok;
   while (std::getline(in, tok, ',')) {
@@ -47,7 +49,7 @@ std::vector<int> parseList(const std::string& s, const char* what, int lo, int h
                        ".." + std::to_string(hi)};
     out.push_back(static_cast<int>(v));
   }
-  if (out.empty()) throw UsageError{std::string("empty ") + what + " list"};
+  if (out.empty()) throw UsageError{std::string("empty ") + what + " list (\"none\" skips the figure)"};
   return out;
 }
 
@@ -124,7 +126,7 @@ Row measure(gto::SteerBackend& be, const std::vector<gto::EdgeQuery>& qs, const 
   long iters = 0, starts = 0, conv = 0;
   for (const auto& e : res) {
     iters += e.totalIterations;
-    starts += opt.starts;
+    starts += opt.starts + (opt.dubinsWarmStart ? 1 : 0);
     conv += e.status == gto::EdgeStatus::kConverged;
   }
   row.itersPerStart = starts ? double(iters) / double(starts) : 0.0;
@@ -170,6 +172,7 @@ int main(int argc, char** argv) try {
   std::string ns = "8,16,32,64,128,256,512,1024", batches = "1,10,100,1000", backends = "serial,parallel";
   std::string json, label, precision = "double";
   int reps = 5, starts = gto::kMaxStarts, batchN = 200, pairsFig2 = 10;
+  bool dubinsWarm = false;
   int latencyBatch = 1000, latencyN = 32, latencyReps = 0, cudaThreads = 0;
   unsigned seed = 1, threads = 0;
   po::options_description desc(
@@ -179,11 +182,12 @@ int main(int argc, char** argv) try {
       ("help,h", "print this help and exit")
       ("backends", po::value(&backends)->default_value(backends),
        ("comma-separated backends (this build: " + gto::demo::availableBackends() + ")").c_str())
-      ("intervals", po::value(&ns)->default_value(ns), "N values of figures 1 and 2")
-      ("batch-sizes", po::value(&batches)->default_value(batches), "batch sizes of figure 3")
+      ("intervals", po::value(&ns)->default_value(ns), "N values of figures 1 and 2 (none: skip them)")
+      ("batch-sizes", po::value(&batches)->default_value(batches), "batch sizes of figure 3 (none: skip it)")
       ("batch-intervals", po::value(&batchN)->default_value(batchN), "N of figure 3")
       ("pairs", po::value(&pairsFig2)->default_value(pairsFig2), "pairs of figure 2")
-      ("starts,k", po::value(&starts)->default_value(starts), "initial guesses per edge")
+      ("starts,k", po::value(&starts)->default_value(starts), "generic initial guesses per edge (0: with --dubins-warm-start only)")
+      ("dubins-warm-start", po::bool_switch(&dubinsWarm), "add the analytic Dubins path as a start (with -k 0 the only one)")
       ("precision", po::value(&precision)->default_value(precision), "double | float")
       ("reps", po::value(&reps)->default_value(reps), "timed repetitions per configuration (median reported)")
       ("seed", po::value(&seed)->default_value(seed), "seed of the random pairs")
@@ -218,6 +222,7 @@ int main(int argc, char** argv) try {
     if (precision != "double" && precision != "float") throw UsageError{"--precision must be double or float"};
     gto::SolveOptions opt;
     opt.starts = starts;
+    opt.dubinsWarmStart = dubinsWarm;
     opt.intervals = batchN;
     opt.precision = precision == "float" ? gto::Precision::kFloat : gto::Precision::kDouble;
     try {
@@ -237,7 +242,7 @@ int main(int argc, char** argv) try {
       }
     }
     const std::vector<gto::DubinsCar> cars{{1.0, 1.0}};
-    const int maxBatch = std::max(*std::max_element(bList.begin(), bList.end()), latencyBatch);
+    const int maxBatch = std::max(bList.empty() ? 1 : *std::max_element(bList.begin(), bList.end()), latencyBatch);
     const auto pool = randomPairs(std::max(maxBatch, pairsFig2), seed, 1.0);
     std::vector<Row> rows;
     std::vector<Latency> latencies;
@@ -302,6 +307,7 @@ int main(int argc, char** argv) try {
       j["cpu"] = cpuModel();
       j["hardware_threads"] = std::thread::hardware_concurrency();
       j["starts"] = starts;
+      j["dubins_warm_start"] = dubinsWarm;
       j["precision"] = precision;
       j["reps"] = reps;
       j["seed"] = seed;

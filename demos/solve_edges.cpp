@@ -73,6 +73,7 @@ int main(int argc, char** argv) try {
   std::string input, output, backendName = "parallel", precision = "double", cost = "length";
   double speed = 1.0;
   int intervals = 64, starts = gto::kMaxStarts, maxIterations = 200;
+  bool dubinsWarm = false;
   unsigned threads = 0;
   po::options_description desc(
       "solve_edges: solve Dubins edges from a CSV file (or stdin) and write a CSV of results (or to stdout).\n"
@@ -93,7 +94,9 @@ int main(int argc, char** argv) try {
       ("intervals,n", po::value(&intervals)->default_value(intervals),
        ("collocation intervals N (2.." + std::to_string(gto::kMaxIntervals) + ")").c_str())
       ("starts,k", po::value(&starts)->default_value(starts),
-       ("initial guesses per edge (1.." + std::to_string(gto::kMaxStarts) + "), best kept").c_str())
+       ("generic initial guesses per edge (1.." + std::to_string(gto::kMaxStarts) +
+        "; 0 with --dubins-warm-start), best kept").c_str())
+      ("dubins-warm-start", po::bool_switch(&dubinsWarm), "add the analytic Dubins path as a start (with -k 0 the only one)")
       ("precision", po::value(&precision)->default_value(precision), "double | float")
       ("cost", po::value(&cost)->default_value(cost), "length (v t_f) | chord (sum of knot distances)")
       ("max-iterations", po::value(&maxIterations)->default_value(maxIterations), "Newton iterations per start")
@@ -119,6 +122,7 @@ int main(int argc, char** argv) try {
     gto::SolveOptions opt;
     opt.intervals = intervals;
     opt.starts = starts;
+    opt.dubinsWarmStart = dubinsWarm;
     opt.maxIterations = maxIterations;
     opt.precision = precision == "float" ? gto::Precision::kFloat : gto::Precision::kDouble;
     opt.cost = cost == "chord" ? gto::CostKind::kChordLength : gto::CostKind::kPathLength;

@@ -69,9 +69,11 @@ void validateSolveOptions(const SolveOptions& opt) {
   if (opt.intervals < 2 || opt.intervals > kMaxIntervals)
     throw std::invalid_argument("SolveOptions::intervals = " + std::to_string(opt.intervals) +
                                 ": must be in 2.." + std::to_string(kMaxIntervals));
-  if (opt.starts < 1 || opt.starts > kMaxStarts)
-    throw std::invalid_argument("SolveOptions::starts = " + std::to_string(opt.starts) + ": must be in 1.." +
-                                std::to_string(kMaxStarts));
+  const int minStarts = opt.dubinsWarmStart ? 0 : 1;  // the warm start alone is a start
+  if (opt.starts < minStarts || opt.starts > kMaxStarts)
+    throw std::invalid_argument("SolveOptions::starts = " + std::to_string(opt.starts) + ": must be in " +
+                                std::to_string(minStarts) + ".." + std::to_string(kMaxStarts) +
+                                (opt.dubinsWarmStart ? "" : " (0 only with dubinsWarmStart)"));
   if (!opt.intervalFractions.empty()) {
     if (static_cast<int>(opt.intervalFractions.size()) != opt.intervals)
       throw std::invalid_argument("SolveOptions::intervalFractions has " +

@@ -327,4 +327,30 @@ TEST(DubinsSolver, ChordCostWarmStartAndUserGuess) {
   }
 }
 
+// The analytic warm start alone (starts = 0): one start per edge, and on these pairs the
+// optimum the seven generic starts find (the Dubins path lies in the global optimum's basin).
+TEST(DubinsSolver, DubinsWarmStartAloneFindsTheMultiStartOptimum) {
+  const auto qs = randomPairs(60, 29u, 5.0);
+  const std::vector<gto::DubinsCar> cars{{2.0, 5.0}};
+  gto::SolveOptions opt;
+  opt.intervals = 32;
+  gto::CpuSerialBackend be;
+  const auto multi = be.solve(qs, cars, opt);
+  opt.starts = 0;
+  EXPECT_THROW(be.solve(qs, cars, opt), std::invalid_argument);  // no start at all
+  opt.dubinsWarmStart = true;
+  const auto warm = be.solve(qs, cars, opt);
+  long warmIters = 0, multiIters = 0;
+  for (std::size_t i = 0; i < qs.size(); ++i) {
+    ASSERT_EQ(multi[i].status, EdgeStatus::kConverged) << i;
+    ASSERT_EQ(warm[i].status, EdgeStatus::kConverged) << i;
+    EXPECT_EQ(warm[i].start, 0);
+    EXPECT_EQ(warm[i].totalIterations, warm[i].iterations);
+    EXPECT_NEAR(warm[i].cost, multi[i].cost, 1e-7 * multi[i].cost) << i;
+    warmIters += warm[i].totalIterations;
+    multiIters += multi[i].totalIterations;
+  }
+  EXPECT_LT(5 * warmIters, multiIters);  // measured: about 8x fewer
+}
+
 }  // namespace

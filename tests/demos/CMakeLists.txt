@@ -27,6 +27,8 @@ gto_tool_bad_input(solve_edges option "unrecognised option '--frobnicate'" --fro
 gto_tool_bad_input(bench_trajopt intervals "bad interval count '1'" --intervals 1,8)
 gto_tool_bad_input(bench_trajopt backend "unknown backend 'gpu'" --backends serial,gpu)
 gto_tool_bad_input(bench_trajopt reps "--reps must be at least 1" --reps 0)
+gto_tool_bad_input(bench_trajopt starts0 "starts = 0: must be in 1..7 \\(0 only with dubinsWarmStart\\)" -k 0)
+gto_tool_bad_input(solve_edges starts0 "starts = 0: must be in 1..7" -k 0 ${CMAKE_CURRENT_SOURCE_DIR}/edges.csv)
 add_test(NAME solve_edges_help COMMAND solve_edges --help)
 set_tests_properties(solve_edges_help PROPERTIES PASS_REGULAR_EXPRESSION "x0,y0,th0,x1,y1,th1,rho.*--backend")
 # A small real run writes its JSON.
@@ -34,3 +36,8 @@ add_test(NAME bench_trajopt_small
   COMMAND bench_trajopt --backends serial,parallel --intervals 8,16 --batch-sizes 1,3 --batch-intervals 8
           --reps 1 --json ${CMAKE_CURRENT_BINARY_DIR}/bench_small.json)
 set_tests_properties(bench_trajopt_small PROPERTIES PASS_REGULAR_EXPRESSION "parallel +16 +10")
+# The analytic warm start as the only start, figures 1-2 skipped: one start per edge.
+add_test(NAME bench_trajopt_warm_only
+  COMMAND bench_trajopt --backends serial -k 0 --dubins-warm-start --intervals none --batch-sizes 5
+          --batch-intervals 16 --reps 1)
+set_tests_properties(bench_trajopt_warm_only PROPERTIES PASS_REGULAR_EXPRESSION "3 +serial +16 +5 .* 1\\.000\n")

@@ -93,8 +93,13 @@ struct SolveOptions {
   /// the one free time variable.
   std::vector<double> intervalFractions;
   CostKind cost = CostKind::kPathLength;  ///< objective
-  int starts = 7;                   ///< K initial guesses per edge (1 .. kMaxStarts), best kept
-  bool dubinsWarmStart = false;     ///< add the analytic Dubins path as one more start
+  /// K generic initial guesses per edge (1 .. kMaxStarts; 0 allowed with dubinsWarmStart),
+  /// the best converged one kept.
+  int starts = 7;
+  /// Add the analytic Dubins path as one more start. With starts = 0 it is the only start:
+  /// ~12 iterations per edge at N = 32 instead of ~100 over seven generic starts, at the
+  /// same optimum on the pairs measured (docs/benchmarks.md), but no fallback when it fails.
+  bool dubinsWarmStart = false;
   int maxIterations = 200;          ///< Newton iterations per start
   /// Tolerances on the normalized problem (lengths in units of rho): overall (scaled as
   /// Ipopt does), primal feasibility, dual feasibility, complementarity. Floats are
