@@ -16,7 +16,8 @@ target_link_libraries(gputrajopt_cuda
 # product and sum, and the kernel must do the same arithmetic to take the same branches
 # (identical statuses, costs far inside 1e-9; measured with contraction: a few edges per
 # hundred took another path).
-set_source_files_properties(dubins_kernel.cu PROPERTIES COMPILE_OPTIONS "-fmad=false")
+# -lineinfo: source-level profiles (Nsight Compute) without changing the code generated.
+set_source_files_properties(dubins_kernel.cu PROPERTIES COMPILE_OPTIONS "-fmad=false;-lineinfo")
 # Tools that link the library can offer the "cuda" backend.
 target_compile_definitions(gputrajopt_cuda INTERFACE GTO_HAVE_CUDA_BACKEND=1)
 # Eigen::Matrix3f in device code (the Eigen reduction variant) needs relaxed constexpr; #20012

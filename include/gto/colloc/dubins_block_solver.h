@@ -25,7 +25,11 @@
 /// (block, column); each eliminated block keeps its LU and couplings so that later
 /// right-hand sides (the second-order correction) reuse the factorization. The border is a
 /// second right-hand side and a 1 x 1 Schur complement. Fixed variables keep their place
-/// (identity rows), so every block has the same shape.
+/// (identity rows), so every block has the same shape. A block's multipliers couple only
+/// with its own knot (defect j links lambda_j to w_j and w_{j+1}), so every coupling with
+/// the left neighbour has zero multiplier columns, and stays so through the reduction (a
+/// new coupling L_e P_o^-1 L_o inherits L_o's zero columns): only its 7 x 4 part is stored
+/// and multiplied, which halves the factorization's work and shrinks the workspace.
 ///
 /// Every loop over knots or intervals is an Exec phase; every scalar decision comes from an
 /// Exec reduction, so all threads take the same branches (block-uniform control flow).
@@ -46,6 +50,8 @@ namespace gto {
 
 /// KKT block size: three multipliers and four knot variables.
 constexpr int kDubinsKktBlock = 7;
+/// Columns of a coupling block that can be nonzero: the left neighbour's knot variables.
+constexpr int kDubinsCouplingCols = 4;
 /// Widest reduction of the solver (scalars per thread in the reduction workspace).
 constexpr int kDubinsReduceWidth = 5;
 /// Largest filter the line search keeps (the oldest entry goes when it is full).
@@ -128,6 +134,8 @@ template <typename T>
 struct DubinsBlockWork {
   using Block = Matrix<T, kDubinsKktBlock, kDubinsKktBlock>;  ///< KKT block
   using BVec = Vector<T, kDubinsKktBlock>;                     ///< KKT block of a vector
+  /// Coupling block: the columns of the left neighbour's knot variables (the others are 0).
+  using Coupling = Matrix<T, kDubinsKktBlock, kDubinsCouplingCols>;
 
   Vector<T, 4>* w = nullptr;     ///< knots (x, y, theta, u): the iterate; input and output
   Vector<T, 4>* wt = nullptr;    ///< trial knots
@@ -145,8 +153,8 @@ struct DubinsBlockWork {
   Vector<T, 3>* socC = nullptr;    ///< defects at the last trial point
   Matrix<T, 3, kDubinsLocalVars>* jac = nullptr;  ///< defect Jacobians at the iterate
   DubinsHessParts<T>* hp = nullptr;               ///< Hessian parts at the iterate
-  Block* L = nullptr;    ///< coupling of block k with its left neighbour (reduced in place)
-  Block* U = nullptr;    ///< coupling with the right neighbour, kept at elimination
+  Coupling* L = nullptr;  ///< coupling of block k with its left neighbour's w (reduced in place)
+  Coupling* U = nullptr;  ///< block k's right neighbour's L (its transpose couples them), kept at elimination
   /// Diagonal block k: assembled into P[k].storage(), reduced there while block k is kept,
   /// factored in place when it is eliminated.
   Lu<T, kDubinsKktBlock>* P = nullptr;
@@ -213,7 +221,9 @@ class DubinsBlockSolver {
   using Work = DubinsBlockWork<T>;       ///< workspace type
   using Block = typename Work::Block;    ///< KKT block
   using BVec = typename Work::BVec;      ///< KKT block of a vector
+  using Coupling = typename Work::Coupling;  ///< coupling block (7 x 4)
   static constexpr int kB = kDubinsKktBlock;  ///< block size
+  static constexpr int kC = kDubinsCouplingCols;  ///< coupling columns (offset kB - kC in the block)
 
   /// Binds the solver to its block's executor, problem, options and workspace.
   GTO_HD DubinsBlockSolver(const Exec& ex, const DubinsBlockProblem<T>& prob, const DubinsBlockOptions<T>& opt,
@@ -542,11 +552,11 @@ class DubinsBlockSolver {
     const int n = n_;
     ex_.forEach(n + 1, [&](int k) {
       Block& D = wk_.P[k].storage();
-      Block& L = wk_.L[k];
+      Coupling& L = wk_.L[k];
       BVec b = BVec::zero();
       BVec rh = BVec::zero();
       D = Block::zero();
-      L = Block::zero();
+      L = Coupling::zero();
       if (k > 0) {
         const Matrix<T, 3, kDubinsLocalVars>& J = wk_.jac[k - 1];
         GTO_UNROLL
@@ -555,7 +565,7 @@ class DubinsBlockSolver {
           for (int c = 0; c < 4; ++c) {
             D(r, 3 + c) = J(r, 4 + c);
             D(3 + c, r) = J(r, 4 + c);
-            L(r, 3 + c) = J(r, c);
+            L(r, c) = J(r, c);
           }
           b[r] = J(r, 8);
         }
@@ -566,7 +576,7 @@ class DubinsBlockSolver {
             GTO_UNROLL
             for (int c = 0; c < 4; ++c) {
               D(3 + r, 3 + c) += p.b(r, c);
-              L(3 + r, 3 + c) = p.c(r, c);
+              L(3 + r, c) = p.c(r, c);
             }
             b[3 + r] += p.hb1[r];
           }
@@ -607,15 +617,18 @@ class DubinsBlockSolver {
       GTO_UNROLL
       for (int i = 0; i < kB; ++i) {
         const bool fixed = (k == 0 && i < 3) || (i >= 3 && fixedVar(k, i - 3));
-        const bool leftFixed = k == 1 && i < 6;  // block 0: multipliers and (x, y, theta)
+        const bool leftFixed = k == 1 && i >= kB - kC && i < 6;  // block 0's (x, y, theta)
         GTO_UNROLL
         for (int c = 0; c < kB; ++c) {
           if (fixed) {
             D(i, c) = T(0);
             D(c, i) = T(0);
-            L(i, c) = T(0);
           }
-          if (leftFixed) L(c, i) = T(0);
+          if (leftFixed) L(c, i - (kB - kC)) = T(0);
+        }
+        if (fixed) {
+          GTO_UNROLL
+          for (int c = 0; c < kC; ++c) L(i, c) = T(0);
         }
         if (fixed) {
           D(i, i) = T(1);
@@ -638,61 +651,75 @@ class DubinsBlockSolver {
   /// Pivot test of the blocks, relative to their largest entry: eps^2 (as block_tridiag.h).
   static constexpr T kPivotTol = Epsilon<T>::value * Epsilon<T>::value;
 
-  /// x = P^-1 column c of M (M in the workspace).
-  GTO_HD_INLINE static BVec solveColumn(const Lu<T, kB>& P, const Block& M, int c) {
+  /// Offset of the coupling columns (the knot variables) inside a block.
+  static constexpr int kW = kB - kC;
+
+  /// P^-1 times column c of a coupling M, placed in the knot rows of a block.
+  GTO_HD_INLINE static BVec solveCouplingColumn(const Lu<T, kB>& P, const Coupling& M, int c) {
     BVec v;
     GTO_UNROLL
     for (int i = 0; i < kB; ++i) v[i] = M(i, c);
     return P.solve(v);
   }
-  /// M^T x.
-  GTO_HD_INLINE static BVec transposeTimes(const Block& M, const BVec& x) {
+  /// P^-1 times row c of a coupling M, transposed into the knot rows (zeros elsewhere).
+  GTO_HD_INLINE static BVec solveCouplingRow(const Lu<T, kB>& P, const Coupling& M, int c) {
+    BVec v = BVec::zero();
+    GTO_UNROLL
+    for (int i = 0; i < kC; ++i) v[kW + i] = M(c, i);
+    return P.solve(v);
+  }
+  /// M times the knot rows of x: a block column from the left neighbour's knot variables.
+  GTO_HD_INLINE static BVec couplingTimes(const Coupling& M, const BVec& x) {
     BVec y = BVec::zero();
     GTO_UNROLL
     for (int r = 0; r < kB; ++r) {
       GTO_UNROLL
-      for (int i = 0; i < kB; ++i) y[i] += M(r, i) * x[r];
+      for (int i = 0; i < kC; ++i) y[r] += M(r, i) * x[kW + i];
+    }
+    return y;
+  }
+  /// M^T x, placed in the knot rows of a block (zeros elsewhere).
+  GTO_HD_INLINE static BVec couplingTransposeTimes(const Coupling& M, const BVec& x) {
+    BVec y = BVec::zero();
+    GTO_UNROLL
+    for (int r = 0; r < kB; ++r) {
+      GTO_UNROLL
+      for (int i = 0; i < kC; ++i) y[kW + i] += M(r, i) * x[r];
     }
     return y;
   }
 
   /// Factors the assembled block part by cyclic reduction; false if a pivot block is
-  /// singular or not finite.
+  /// singular or not finite. Block k couples with its left neighbour o through
+  /// L_k = [0 | Lc_k] (Lc_k = wk_.L[k], 7 x 4); the right neighbour's coupling is L_o^T.
   GTO_HD bool factor() {
     const int n = n_;
     for (int s = 1; s <= n; s *= 2) {
       const int nOdd = (n / s + 1) / 2;  // blocks s, 3s, 5s, ... <= n
       const T okAll = minOf(nOdd, T(1), [&](int m) {
         const int i = s * (2 * m + 1);
-        Block& U = wk_.U[i];
-        if (i + s <= n) {
-          const Block& Lr = wk_.L[i + s];
-          GTO_UNROLL
-          for (int r = 0; r < kB; ++r) {
-            GTO_UNROLL
-            for (int c = 0; c < kB; ++c) U(r, c) = Lr(c, r);
-          }
-        } else {
-          U = Block::zero();
-        }
+        // Keep the right neighbour's coupling with i: this level overwrites that L.
+        wk_.U[i] = i + s <= n ? wk_.L[i + s] : Coupling::zero();
         wk_.P[i].factorInPlace(kPivotTol);
         return Vector<T, 1>(wk_.P[i].ok() ? T(1) : T(0));
       });
       if (!(okAll > T(0))) return false;
-      // Kept blocks e = 0, 2s, 4s, ...: item (e, column), 7 columns of D_e then 7 of L_e.
+      // Kept blocks e = 0, 2s, 4s, ...: item (e, column), 7 columns of D_e, then the 4
+      // columns of the new coupling with e - 2s.
+      constexpr int kItems = kB + kC;
       const int nKept = n / (2 * s) + 1;
-      ex_.forEach(nKept * 2 * kB, [&](int it) {
-        const int e = 2 * s * (it / (2 * kB));
-        const int c = it % (2 * kB);
+      ex_.forEach(nKept * kItems, [&](int it) {
+        const int e = 2 * s * (it / kItems);
+        const int c = it % kItems;
         if (c < kB) {
           BVec y = BVec::zero();
-          if (e >= s) {  // left neighbour o = e - s: L_e = U_o^T
+          if (e >= s) {  // left neighbour o = e - s: D_e -= L_e P_o^-1 L_e^T, L_e = [0 | U_o]
             const int o = e - s;
-            y = y + transposeTimes(wk_.U[o], solveColumn(wk_.P[o], wk_.U[o], c));
+            y = y + couplingTimes(wk_.U[o], solveCouplingRow(wk_.P[o], wk_.U[o], c));
           }
-          if (e + s <= n) {  // right neighbour o = e + s: U_e = L_o^T
+          if (e + s <= n && c >= kW) {  // right neighbour o = e + s: D_e -= L_o^T P_o^-1 L_o
             const int o = e + s;
-            y = y + transposeTimes(wk_.L[o], solveColumn(wk_.P[o], wk_.L[o], c));
+            y = y + couplingTransposeTimes(wk_.L[o], solveCouplingColumn(wk_.P[o], wk_.L[o], c - kW));
           }
           Block& D = wk_.P[e].storage();
           GTO_UNROLL
@@ -700,8 +727,8 @@ class DubinsBlockSolver {
         } else if (e >= 2 * s) {
           // The new coupling with e - 2s: -L_e P_o^-1 L_o with o = e - s.
           const int o = e - s, cc = c - kB;
-          const BVec y = transposeTimes(wk_.U[o], solveColumn(wk_.P[o], wk_.L[o], cc));
-          Block& L = wk_.L[e];
+          const BVec y = couplingTimes(wk_.U[o], solveCouplingColumn(wk_.P[o], wk_.L[o], cc));
+          Coupling& L = wk_.L[e];
           GTO_UNROLL
           for (int i = 0; i < kB; ++i) L(i, cc) = -y[i];
         }
@@ -724,13 +751,13 @@ class DubinsBlockSolver {
       ex_.forEach(nKept * 2, [&](int it) {
         const int e = 2 * s * (it / 2), c = it % 2;
         BVec y = BVec::zero();
-        if (e >= s) {
+        if (e >= s) {  // L_e P_o^-1 r_o, L_e = [0 | U_o]
           const int o = e - s;
-          y = y + transposeTimes(wk_.U[o], wk_.P[o].solve(colAt(wk_.r[o], c)));
+          y = y + couplingTimes(wk_.U[o], wk_.P[o].solve(colAt(wk_.r[o], c)));
         }
-        if (e + s <= n) {
+        if (e + s <= n) {  // L_o^T P_o^-1 r_o
           const int o = e + s;
-          y = y + transposeTimes(wk_.L[o], wk_.P[o].solve(colAt(wk_.r[o], c)));
+          y = y + couplingTransposeTimes(wk_.L[o], wk_.P[o].solve(colAt(wk_.r[o], c)));
         }
         GTO_UNROLL
         for (int i = 0; i < kB; ++i) wk_.r[e](i, c) -= y[i];
@@ -747,10 +774,10 @@ class DubinsBlockSolver {
         const int i = s * (2 * (it / 2) + 1), c = it % 2;
         BVec v = colAt(wk_.r[i], c);
         const BVec xl = colAt(wk_.r[i - s], c);
-        v = v - wk_.L[i] * xl;
+        v = v - couplingTimes(wk_.L[i], xl);
         if (i + s <= n) {
           const BVec xr = colAt(wk_.r[i + s], c);
-          v = v - wk_.U[i] * xr;
+          v = v - couplingTransposeTimes(wk_.U[i], xr);
         }
         const BVec x = wk_.P[i].solve(v);
         GTO_UNROLL
