@@ -78,6 +78,7 @@ add_subdirectory(src)
 if(GTO_HAVE_CUDA)
   add_subdirectory(cuda)
 endif()
+add_subdirectory(src/steer)  # after cuda/: the steering layer links the CUDA backend when built
 if(GTO_BUILD_DEMOS)
   add_subdirectory(demos)
 endif()
