@@ -15,15 +15,6 @@ namespace gto::steer {
 namespace {
 
 constexpr double kTwoPi = 6.283185307179586476925286766559;
-/// A repaired candidate must end this close to the goal, relative to rho + distance.
-constexpr double kEndTol = 1e-9;
-/// Segments this close below 2 pi [rad] are also tried as 0: a loop made by roundoff
-/// (dubinsShortestPath's own guard is 64 ulps, but atan2 of a short straight part errs
-/// more). A true segment of 2 pi - 1e-6 set to 0 misses the goal by ~1e-6 rho: rejected.
-constexpr double kLoopSnap = 1e-6;
-/// How candidates are ranked: length + kErrorWeight * end error (both in units of rho), so
-/// that between near-equal lengths the path that really ends at the goal wins.
-constexpr double kErrorWeight = 1e3;
 
 using V3 = Vector<double, 3>;
 
@@ -39,84 +30,12 @@ bool sameDubinsPose(const Pose& a, const Pose& b, double rho) {
 }
 
 DubinsPath<double> analyticDubinsPath(const Pose& a, const Pose& b, double rho) {
-  DubinsPath<double> best;
-  best.rho = rho;
-  if (!finitePose(a) || !finitePose(b) || !(rho > 0) || !std::isfinite(rho)) return best;
-  // dubinsShortestPath's loop, word for word (same normalization, order and ties: on
-  // generic pairs the result is identical), collecting repair candidates on the way.
-  //
-  // Its formulas are ill-conditioned when the goal lies on one of the start's turning
-  // circles (every sub-path of an arc, so every state interpolate() makes on one): LSL's
-  // straight part is 0 and its split between the two arcs arbitrary (atan2(0, 0)), LSR's
-  // straight part is sqrt(roundoff) ~ 1e-8, and a segment that should be 0 comes out as
-  // 2 pi - tiny: a spurious full loop; a short straight part makes atan2 err the same way.
-  // Candidates without that defect, kept only if they end at the goal (kEndTol) and rank
-  // better (kErrorWeight): the single left and right arcs (only possible for d <= 2 rho),
-  // and each word with its near-2-pi segments set to 0.
-  const double dx = b[0] - a[0], dy = b[1] - a[1];
-  const double d = std::sqrt(dx * dx + dy * dy) / rho, phi = std::atan2(dy, dx);  // not hypot: its bits
-  const double alpha = detail::mod2pi(a[2] - phi), beta = detail::mod2pi(b[2] - phi);
-  struct Candidate {
-    DubinsWord word;
-    double seg[3];
-  };
-  Candidate repairs[kDubinsWordCount + 2];
-  int repairCount = 0;
-  double bestLen = 0;
-  for (int k = 0; k < kDubinsWordCount; ++k) {
-    const DubinsWord w = static_cast<DubinsWord>(k);
-    double seg[3];
-    if (!dubinsWordSegments(w, d, alpha, beta, seg)) continue;
-    const double len = seg[0] + seg[1] + seg[2];
-    if (!best.valid || len < bestLen) {
-      best.valid = true;
-      best.word = w;
-      for (int j = 0; j < 3; ++j) best.seg[j] = seg[j];
-      bestLen = len;
-    }
-    Candidate c{w, {seg[0], seg[1], seg[2]}};
-    bool snapped = false;
-    for (double& sj : c.seg)
-      if (sj > kTwoPi - kLoopSnap) {
-        sj = 0;
-        snapped = true;
-      }
-    if (snapped) repairs[repairCount++] = c;
-  }
-  if (d <= 2.0 + 1e-6) {  // a single arc's chord is at most its diameter
-    repairs[repairCount++] = Candidate{DubinsWord::kLSL, {detail::mod2pi(b[2] - a[2]), 0, 0}};
-    repairs[repairCount++] = Candidate{DubinsWord::kRSR, {detail::mod2pi(a[2] - b[2]), 0, 0}};
-  }
-  if (!best.valid) return best;  // (LSL always exists; kept for safety)
-  const V3 va = toVector(a);
-  const double tolEnd = kEndTol * (rho + std::hypot(dx, dy));
-  // End error [m]: how far the path really ends from b.
-  auto endError = [&](const DubinsPath<double>& p) {
-    const V3 q = dubinsPoseAt(p, va, p.length());
-    return std::hypot(q[0] - b[0], q[1] - b[1]) + rho * std::abs(std::remainder(q[2] - b[2], kTwoPi));
-  };
-  // Ranking by length plus weighted end error: a spurious loop costs 2 pi and loses; in a
-  // near-tie (an ill-conditioned word ~1e-8 off the goal against an exact single arc, or a
-  // snapped word that ends 1e-8 off against an exact plain one) the accurate path wins, so
-  // sub-paths of one path come out the same however they are cut.
-  double bestMerit = bestLen + kErrorWeight * endError(best) / rho;
-  for (int i = 0; i < repairCount; ++i) {
-    const Candidate& c = repairs[i];
-    const double len = c.seg[0] + c.seg[1] + c.seg[2];
-    if (!(len < bestMerit)) continue;  // cannot win: merit >= length
-    DubinsPath<double> p;
-    p.word = c.word;
-    p.rho = rho;
-    p.valid = true;
-    for (int j = 0; j < 3; ++j) p.seg[j] = c.seg[j];
-    const double err = endError(p);
-    const double merit = len + kErrorWeight * err / rho;
-    if (err <= tolEnd && merit < bestMerit) {
-      best = p;
-      bestMerit = merit;
-    }
-  }
-  return best;
+  // dubinsShortestPath itself repairs the ill-conditioned pairs (goal on a turning circle of
+  // the start, very short straight parts); the checks only spell out the contract here.
+  DubinsPath<double> invalid;
+  invalid.rho = rho;
+  if (!finitePose(a) || !finitePose(b) || !(rho > 0) || !std::isfinite(rho)) return invalid;
+  return dubinsShortestPath(toVector(a), toVector(b), rho);
 }
 
 DubinsCarSpace::DubinsCarSpace(double rho, double speed) {

@@ -4,8 +4,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <iomanip>
 #include <limits>
+#include <type_traits>
+#include <utility>
 #include <random>
 #include <vector>
 
@@ -187,6 +191,284 @@ TEST(DubinsPath, FloatAgreesWithDouble) {
     // Words may differ where two are within float roundoff of each other; lengths may not.
     EXPECT_NEAR(pf.length(), pd.length(), 2e-4 * std::max(1.0, pd.length()));
   }
+}
+
+// ---- Degenerate pairs: sub-paths of paths and single arcs, as interpolation makes them ----
+
+// Test tolerances relative to rho + the sub-path's length: the header accepts repaired paths
+// that end within sqrt(eps) / 16 (rho + distance) of the goal, about 9e-10 (double) and 2e-5
+// (float); float poses also carry their own rounding (~1e-6 rho at |x| ~ 10 rho).
+template <typename T>
+struct Tol;
+template <>
+struct Tol<double> {
+  static constexpr double kEnd = 1e-9;  ///< end error [m] / (rho + length)
+  static constexpr double kLen = 1e-9;  ///< excess length [m] / (rho + length)
+  /// A turn closer than this to 2 pi [rad] may also come out as no turn: start and goal are
+  /// then the same pose within the header's tolerance.
+  static constexpr double kFullTurn = 1e-8;
+};
+template <>
+struct Tol<float> {
+  static constexpr double kEnd = 1e-4;
+  static constexpr double kLen = 1e-4;
+  static constexpr double kFullTurn = 1e-4;
+};
+
+// What dubinsShortestPath<T> returns for a -> b, judged in double: its length and how far
+// it really ends from b (exact arcs from the start pose as T saw it).
+struct Outcome {
+  bool valid = false;
+  double length = 0;
+  double endError = 0;  // position error [m] + rho * heading error [rad]
+  gto::DubinsWord word = gto::DubinsWord::kLSL;
+};
+
+template <typename T>
+Outcome solve(const V3& a, const V3& b, double rho) {
+  gto::Vector<T, 3> at, bt;
+  V3 ad, bd;
+  for (int j = 0; j < 3; ++j) {
+    at[j] = static_cast<T>(a[j]);
+    bt[j] = static_cast<T>(b[j]);
+    ad[j] = at[j];
+    bd[j] = bt[j];
+  }
+  const auto p = gto::dubinsShortestPath(at, bt, static_cast<T>(rho));
+  Outcome o;
+  o.valid = p.valid;
+  if (!p.valid) return o;
+  gto::DubinsPath<double> pd;
+  pd.valid = true;
+  pd.word = p.word;
+  pd.rho = static_cast<T>(rho);
+  for (int k = 0; k < 3; ++k) pd.seg[k] = p.seg[k];
+  o.word = p.word;
+  o.length = pd.length();
+  const V3 end = gto::dubinsPoseAt(pd, ad, pd.length());
+  o.endError = std::hypot(end[0] - bd[0], end[1] - bd[1]) + pd.rho * std::abs(angleDiff(end[2], bd[2]));
+  return o;
+}
+
+// A path of random word and segment lengths (not necessarily shortest): outer arcs of 0 .. 3
+// rad, a quarter of them 1e-12 .. 1e-2 (log-uniform); CSC straight parts of 1e-12 .. 1 rho
+// (log-uniform); CCC middle arcs of pi .. 1.9 pi.
+gto::DubinsPath<double> randomPath(std::mt19937& rng, double rho) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  auto logUniform = [&](double lo, double hi) { return lo * std::pow(hi / lo, u(rng)); };
+  gto::DubinsPath<double> p;
+  p.valid = true;
+  p.rho = rho;
+  p.word = static_cast<gto::DubinsWord>(rng() % gto::kDubinsWordCount);
+  const bool ccc = p.word == gto::DubinsWord::kRLR || p.word == gto::DubinsWord::kLRL;
+  for (int k = 0; k < 3; k += 2) p.seg[k] = rng() % 4 == 0 ? logUniform(1e-12, 1e-2) : 3.0 * u(rng);
+  p.seg[1] = ccc ? M_PI * (1.0 + 0.9 * u(rng)) : logUniform(1e-12, 1.0);
+  return p;
+}
+
+// Cut points along a path of length len with segment ends bounds[0..3]: uniform ones, pairs
+// inside one segment, and segment ends shifted by 0, +-1e-12 .. +-1e-3 rho (so that cuts
+// fall at, just before and just after arc ends, and around a short straight part).
+std::vector<std::pair<double, double>> cuts(const double bounds[4], double rho, std::mt19937& rng) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const double len = bounds[3];
+  std::vector<std::pair<double, double>> out;
+  auto add = [&](double s1, double s2) {
+    s1 = std::clamp(s1, 0.0, len);
+    s2 = std::clamp(s2, 0.0, len);
+    if (s2 > s1) out.emplace_back(s1, s2);
+  };
+  for (int i = 0; i < 4; ++i) {
+    const double x = len * u(rng), y = len * u(rng);
+    add(std::min(x, y), std::max(x, y));
+  }
+  for (int k = 0; k < 3; ++k) {
+    const double lo = bounds[k], w = bounds[k + 1] - bounds[k];
+    for (int i = 0; i < 2; ++i) {
+      const double x = lo + w * u(rng), y = lo + w * u(rng);
+      add(std::min(x, y), std::max(x, y));
+    }
+  }
+  const double shifts[] = {0.0, 1e-12, -1e-12, 1e-9, -1e-9, 1e-6, -1e-6, 1e-3, -1e-3};
+  for (int i = 0; i < 4; ++i)
+    for (int j = i + 1; j < 4; ++j)
+      for (int r = 0; r < 3; ++r)
+        add(bounds[i] + rho * shifts[rng() % 9], bounds[j] + rho * shifts[rng() % 9]);
+  return out;
+}
+
+// For each cut s1 < s2 of path p from a: the shortest path between the poses at s1 and s2
+// must end at the second within Tol<T>::kEnd (rho + s2 - s1) and be no longer than s2 - s1
+// (+ Tol<T>::kLen (rho + s2 - s1)): no spurious 2 pi rho loop. If p is itself shortest
+// (exact: double only), so are its sub-paths: the length must then also be no shorter, but
+// for what a path that ends within the header's tolerance may save: dropping a tiny arc
+// epsilon (which moves the end by at least rho epsilon) shortens it by up to 2 rho epsilon.
+struct SubpathStats {
+  int pairs = 0, failures = 0;
+};
+
+template <typename T>
+void checkSubpaths(const gto::DubinsPath<double>& p, const V3& a, bool shortest, std::mt19937& rng,
+                   SubpathStats* st) {
+  const double rho = p.rho;
+  const double bounds[4] = {0.0, rho * p.seg[0], rho * (p.seg[0] + p.seg[1]), p.length()};
+  for (const auto& [s1, s2] : cuts(bounds, rho, rng)) {
+    const V3 q1 = gto::dubinsPoseAt(p, a, s1), q2 = gto::dubinsPoseAt(p, a, s2);
+    const Outcome o = solve<T>(q1, q2, rho);
+    const double scale = rho + (s2 - s1);
+    const bool ok = o.valid && o.endError <= Tol<T>::kEnd * scale &&
+                    o.length <= (s2 - s1) + Tol<T>::kLen * scale &&
+                    (!shortest || o.length >= (s2 - s1) - 4 * Tol<T>::kEnd * scale);
+    ++st->pairs;
+    if (ok) continue;
+    if (++st->failures <= 10)
+      ADD_FAILURE() << std::setprecision(17) << "sub-path of " << gto::dubinsWordName(p.word) << " (" << p.seg[0] << ", "
+                    << p.seg[1] << ", " << p.seg[2] << ") x rho " << rho << " at [" << s1 << ", "
+                    << s2 << "]: got " << gto::dubinsWordName(o.word) << " length " << o.length
+                    << " (cut " << s2 - s1 << "), end error " << o.endError << "; pair ("
+                    << q1[0] << ", " << q1[1] << ", " << q1[2] << ") -> (" << q2[0] << ", " << q2[1]
+                    << ", " << q2[2] << ")";
+  }
+}
+
+template <typename T>
+void subpathsOfRandomPaths(unsigned seed) {
+  SubpathStats st;
+  std::mt19937 rng(seed);
+  // rho = 0.01 puts the poses (within 50 m of the origin) 5000 rho out: their rounding then
+  // matters (float cannot resolve such poses to its tolerance, so double only).
+  std::vector<double> radii = {0.7, 5.0, 23.0};
+  if (std::is_same<T, double>::value) radii.push_back(0.01);
+  for (double rho : radii) {
+    // Shortest paths of random pairs.
+    for (const auto& pp : randomPairs(150, rho, seed + 1)) {
+      const V3 a = pose(pp.a[0], pp.a[1], pp.a[2]), b = pose(pp.b[0], pp.b[1], pp.b[2]);
+      const auto p = gto::dubinsShortestPath(a, b, rho);
+      ASSERT_TRUE(p.valid);
+      checkSubpaths<T>(p, a, true, rng, &st);
+    }
+    // Paths of random words with short straight parts and tiny arcs; shortest where the
+    // analytic path between their ends is as long.
+    std::uniform_real_distribution<double> pos(-50.0, 50.0), yaw(-M_PI, M_PI);
+    for (int i = 0; i < 150; ++i) {
+      const gto::DubinsPath<double> p = randomPath(rng, rho);
+      const V3 a = pose(pos(rng), pos(rng), yaw(rng));
+      const V3 b = gto::dubinsPoseAt(p, a, p.length());
+      const double full = gto::dubinsShortestPath(a, b, rho).length();
+      const bool shortest = std::is_same<T, double>::value && std::abs(full - p.length()) <= 1e-12 * (rho + full);
+      checkSubpaths<T>(p, a, shortest, rng, &st);
+    }
+  }
+  EXPECT_EQ(st.failures, 0) << "of " << st.pairs << " sub-path pairs";
+  EXPECT_GE(st.pairs, 8000 * static_cast<int>(radii.size()));
+  ::testing::Test::RecordProperty("pairs", st.pairs);
+}
+
+TEST(DubinsPath, SubpathsOfPathsAreNoLonger) { subpathsOfRandomPaths<double>(gto::test::kSeed + 3); }
+
+TEST(DubinsPath, SubpathsOfPathsAreNoLongerInFloat) { subpathsOfRandomPaths<float>(gto::test::kSeed + 4); }
+
+// Goal exactly on one of the start's turning circles, after an arc of phi: one arc of rho phi,
+// for radii from 1e-3 to 1e3 and angles from 1e-12 to 2 pi - 1e-6, left and right.
+template <typename T>
+void singleArcs(unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0), yaw(-M_PI, M_PI);
+  std::vector<double> phis = {1e-12, 1e-10, 1e-8, 1e-6, 1e-4, 1e-2, 0.3, 1.0, M_PI / 2,
+                              M_PI - 1e-9, M_PI, M_PI + 1e-9, 3.0, 5.0, 6.0, 2 * M_PI - 1e-2,
+                              2 * M_PI - 1e-4, 2 * M_PI - 1e-6};
+  for (int i = 0; i < 12; ++i) phis.push_back(2 * M_PI * u(rng));
+  int n = 0, failures = 0;
+  for (double rho : {1e-3, 0.7, 1.0, 5.0, 23.0, 1e3})
+    for (double phi : phis)
+      for (int side : {-1, 1})
+        for (int r = 0; r < 4; ++r) {
+          // Start within 10 rho of the origin (float resolves such poses to ~1e-6 rho).
+          const double th0 = yaw(rng), x0 = rho * 20 * (u(rng) - 0.5), y0 = rho * 20 * (u(rng) - 0.5);
+          const double cx = x0 - side * rho * std::sin(th0), cy = y0 + side * rho * std::cos(th0);
+          const double th1 = th0 + side * phi;
+          const V3 a = pose(x0, y0, th0);
+          const V3 b = pose(cx + side * rho * std::sin(th1), cy - side * rho * std::cos(th1), th1);
+          const Outcome o = solve<T>(a, b, rho);
+          const double scale = rho * (1 + phi);
+          const bool lengthOk = std::abs(o.length - rho * phi) <= Tol<T>::kLen * scale ||
+                                (2 * M_PI - phi < Tol<T>::kFullTurn && o.length <= Tol<T>::kLen * scale);
+          const bool ok = o.valid && o.endError <= Tol<T>::kEnd * scale && lengthOk;
+          ++n;
+          if (!ok && ++failures <= 10)
+            ADD_FAILURE() << "rho " << rho << " phi " << phi << " side " << side << ": got "
+                          << gto::dubinsWordName(o.word) << " length " << o.length << " (want "
+                          << rho * phi << "), end error " << o.endError;
+        }
+  EXPECT_EQ(failures, 0) << "of " << n << " single-arc pairs";
+  ::testing::Test::RecordProperty("pairs", n);
+}
+
+TEST(DubinsPath, GoalOnATurningCircleIsOneArc) { singleArcs<double>(gto::test::kSeed + 5); }
+
+TEST(DubinsPath, GoalOnATurningCircleIsOneArcInFloat) { singleArcs<float>(gto::test::kSeed + 6); }
+
+TEST(DubinsPath, ShortStraightFarFromTheOriginIsStraight) {
+  // Goal a short way straight ahead, 5000 rho from the origin: the poses' rounding turns the
+  // direction of the straight part by up to ~1e-12 rho / length, so LSL/RSR's arcs come out
+  // at +-that or 2 pi - that; the result must still be the straight line.
+  std::mt19937 rng(gto::test::kSeed + 8);
+  std::uniform_real_distribution<double> u(0.0, 1.0), pos(-50.0, 50.0), yaw(-M_PI, M_PI);
+  int failures = 0;
+  const double rho = 0.01;
+  for (int i = 0; i < 2000; ++i) {
+    const double len = rho * std::pow(10.0, -9.0 + 9.0 * u(rng)), th = yaw(rng);
+    const V3 a = pose(pos(rng), pos(rng), th), b = pose(a[0] + len * std::cos(th), a[1] + len * std::sin(th), th);
+    const Outcome o = solve<double>(a, b, rho);
+    const double scale = rho + len;
+    if (!(o.valid && o.endError <= Tol<double>::kEnd * scale &&
+          std::abs(o.length - len) <= Tol<double>::kLen * scale) &&
+        ++failures <= 10)
+      ADD_FAILURE() << std::setprecision(17) << "straight of " << len << " from (" << a[0] << ", " << a[1]
+                    << ", " << a[2] << "): got " << gto::dubinsWordName(o.word) << " length " << o.length
+                    << ", end error " << o.endError;
+  }
+  EXPECT_EQ(failures, 0) << "of 2000 straight pairs";
+}
+
+TEST(DubinsPath, GenericPairsKeepTheShortestWord) {
+  // Where no repair can apply (d > 2, no arc near 2 pi) the result is the shortest feasible
+  // word, bit for bit: the repairs change nothing on generic pairs.
+  int n = 0, skipped = 0;
+  for (double rho : {0.7, 5.0}) {
+    for (const auto& pp : randomPairs(1000, rho, gto::test::kSeed + 7)) {
+      const V3 a = pose(pp.a[0], pp.a[1], pp.a[2]), b = pose(pp.b[0], pp.b[1], pp.b[2]);
+      const double dx = b[0] - a[0], dy = b[1] - a[1];
+      const double d = std::sqrt(dx * dx + dy * dy) / rho, phi = std::atan2(dy, dx);
+      const double al = gto::detail::mod2pi(a[2] - phi), be = gto::detail::mod2pi(b[2] - phi);
+      if (d <= 2.01) continue;
+      gto::DubinsPath<double> ref;
+      double refLen = 0;
+      bool nearLoop = false;
+      for (int w = 0; w < gto::kDubinsWordCount; ++w) {
+        double seg[3];
+        if (!gto::dubinsWordSegments(static_cast<gto::DubinsWord>(w), d, al, be, seg)) continue;
+        for (int k = 0; k < 3; ++k)
+          if (gto::dubinsTurn(static_cast<gto::DubinsWord>(w), k) != 0) nearLoop = nearLoop || seg[k] > 2 * M_PI - 1e-3;
+        const double len = seg[0] + seg[1] + seg[2];
+        if (ref.valid && !(len < refLen)) continue;
+        ref.valid = true;
+        ref.word = static_cast<gto::DubinsWord>(w);
+        for (int k = 0; k < 3; ++k) ref.seg[k] = seg[k];
+        refLen = len;
+      }
+      if (nearLoop) {
+        ++skipped;
+        continue;
+      }
+      const auto p = gto::dubinsShortestPath(a, b, rho);
+      ASSERT_TRUE(p.valid);
+      EXPECT_EQ(p.word, ref.word);
+      for (int k = 0; k < 3; ++k) EXPECT_EQ(p.seg[k], ref.seg[k]);
+      ++n;
+    }
+  }
+  EXPECT_GE(n, 1000) << skipped;
 }
 
 }  // namespace

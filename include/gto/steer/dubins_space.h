@@ -21,12 +21,9 @@ using Pose = std::array<double, 3>;
 /// "start equals goal" rule (checkEdgeQuery), so the space and the solver agree on it.
 bool sameDubinsPose(const Pose& a, const Pose& b, double rho);
 
-/// The shortest Dubins path from a to b at turning radius rho (invalid for non-finite input):
-/// dubinsShortestPath, repaired where it adds a spurious 2 pi rho loop (goal on one of the
-/// start's turning circles, as every sub-path of an arc is, or a very short straight part)
-/// or is only ~1e-8 accurate: single arcs and words with near-2-pi segments set to 0 compete,
-/// if they end within 1e-9 (rho + distance) of the goal, ranked by length plus 1000 times
-/// the end error. Identical to dubinsShortestPath on generic pairs.
+/// The shortest Dubins path from a to b at turning radius rho (invalid for non-finite input
+/// or rho <= 0): models/dubins_path.h's dubinsShortestPath, which is exact also where the
+/// goal lies on one of the start's turning circles (every sub-path of an arc).
 DubinsPath<double> analyticDubinsPath(const Pose& a, const Pose& b, double rho);
 
 /// Writes pose p into an SE(2) state of space, heading wrapped to [-pi, pi) by the SO(2)
