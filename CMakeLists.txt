@@ -79,6 +79,7 @@ if(GTO_HAVE_CUDA)
   add_subdirectory(cuda)
 endif()
 add_subdirectory(src/steer)  # after cuda/: the steering layer links the CUDA backend when built
+add_subdirectory(planners)
 if(GTO_BUILD_DEMOS)
   add_subdirectory(demos)
 endif()

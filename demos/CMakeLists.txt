@@ -19,3 +19,16 @@ if(GTO_HAVE_CUDA)
   target_link_libraries(bench_matreduce PRIVATE gputrajopt::cuda Boost::program_options
                         nlohmann_json::nlohmann_json gto_warnings)
 endif()  # without CUDA the top-level CMakeLists.txt says once that GPU benchmarks are skipped
+
+# Planning through a forest with the batch planners (issue 5's demo); README's first command.
+if(TARGET gputrajopt_planners)
+  add_executable(forest_dubins forest_dubins.cpp)
+  target_link_libraries(forest_dubins PRIVATE gputrajopt_planners Boost::program_options nlohmann_json::nlohmann_json
+                        gto_warnings)
+  # Our batch planners against OMPL's RRT*, PRM*, BIT* and SST through ompl::tools::Benchmark
+  # (.log files for ompl_benchmark_statistics, summary table, JSON for scripts/plot_planners.py).
+  # OMPL's control planners are in libompl, which gputrajopt_planners already links.
+  add_executable(bench_planners bench_planners.cpp)
+  target_link_libraries(bench_planners PRIVATE gputrajopt_planners Boost::program_options
+                        nlohmann_json::nlohmann_json gto_warnings)
+endif()

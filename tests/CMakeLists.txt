@@ -20,6 +20,7 @@ add_subdirectory(bench)
 add_subdirectory(demos)
 add_subdirectory(compile_fail)
 add_subdirectory(steer)
+add_subdirectory(planners)
 if(GTO_HAVE_CUDA)
   add_subdirectory(resources)  # after every addition to gto_tests' sources
 endif()

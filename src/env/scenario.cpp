@@ -4,6 +4,7 @@
 
 #include <cerrno>
 #include <climits>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -286,6 +287,23 @@ void saveScenario(const Scenario& s, const std::string& path) {
   out << text;
   out.flush();
   if (!out) throw ScenarioError(path + ": write error: " + std::strerror(errno));
+}
+
+Scenario cornerToCornerScenario(double size, int trees, double rho, std::uint64_t seed) {
+  ForestParams p;
+  p.bounds = {0, 0, size, size};
+  p.trees = trees;
+  p.clearStart = {0.05 * size, 0.05 * size};
+  p.clearGoal = {0.95 * size, 0.95 * size};
+  p.clearRadius = std::min(8.0, 0.08 * size);
+  p.seed = seed;
+  const double heading = std::atan2(1.0, 1.0);
+  Scenario s(generateForest(p), {p.clearStart[0], p.clearStart[1], heading}, {p.clearGoal[0], p.clearGoal[1], heading});
+  s.rho = rho;
+  s.name = "generated: " + std::to_string(trees) + " trees, " + std::to_string(int(size)) + " m, seed " +
+           std::to_string(seed);
+  validateScenario(s, "the generated scenario");
+  return s;
 }
 
 }  // namespace gto::env

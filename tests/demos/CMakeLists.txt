@@ -41,3 +41,35 @@ add_test(NAME bench_trajopt_warm_only
   COMMAND bench_trajopt --backends serial -k 0 --dubins-warm-start --intervals none --batch-sizes 5
           --batch-intervals 16 --reps 1)
 set_tests_properties(bench_trajopt_warm_only PROPERTIES PASS_REGULAR_EXPRESSION "3 +serial +16 +5 .* 1\\.000\n")
+
+# bench_planners: a tiny forest, our BatchRRTstar and OMPL's RRT*, one short run each: both solve,
+# no re-check failure, logs readable by ompl_benchmark_statistics where ompl-demos is installed.
+if(TARGET bench_planners)
+  find_program(GTO_OMPL_BENCHMARK_STATISTICS ompl_benchmark_statistics)
+  set(bp_out ${CMAKE_CURRENT_BINARY_DIR}/bench_planners_smoke)
+  add_test(NAME bench_planners_smoke
+    COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:bench_planners>
+            "-DARGS=--size;30;--trees;10;--planners;batch-rrtstar,rrtstar,sst;--time;0.2;--runs;1;--backend;parallel;--log;${bp_out};--json;${bp_out}.json"
+            "-DEXPECT_REGEX=geometric_BatchRRTstar +1/1 +0 .*geometric_RRTstar +1/1 +0 .*control_SST +[01]/1 +0 "
+            "-DLOGS=${bp_out}-seed1.log;${bp_out}-seed1-control.log" -DJSON=${bp_out}.json -DDB=${bp_out}.db
+            -DSTATS=${GTO_OMPL_BENCHMARK_STATISTICS}
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/bench_planners.cmake)
+  set_tests_properties(bench_planners_smoke PROPERTIES TIMEOUT 60)
+  gto_tool_bad_input(bench_planners planner "unknown planner 'rrt' \\(known: batch-prm, batch-rrtstar, rrtstar, prmstar, bitstar, sst\\)"
+                     --planners rrtstar,rrt)
+endif()
+
+# forest_dubins: a small generated forest on the CPU; the path is re-checked by the demo itself
+# (exit 0 only if found and clear) and both files are written. Bad input: exit 2, clear message.
+if(TARGET forest_dubins)
+  set(fd_out ${CMAKE_CURRENT_BINARY_DIR}/forest_dubins_small)
+  add_test(NAME forest_dubins_small
+    COMMAND forest_dubins --size 40 --trees 12 --rho 3 --time 0.3 --backend parallel --quiet
+            --svg ${fd_out}.svg --json ${fd_out}.json)
+  set_tests_properties(forest_dubins_small PROPERTIES TIMEOUT 60
+    PASS_REGULAR_EXPRESSION "path re-checked +[0-9]+ states, minimum clearance [0-9.]+ m \\(margin 0.000 m\\): ok.*wrote +.*\\.json")
+  add_test(NAME forest_dubins_help COMMAND forest_dubins --help)
+  set_tests_properties(forest_dubins_help PROPERTIES PASS_REGULAR_EXPRESSION "--scenario.*--seed.*--planner.*--backend.*--time")
+  gto_tool_bad_input(forest_dubins planner "unknown planner 'rrt' \\(batch-prm, batch-rrtstar\\)" --planner rrt)
+  gto_tool_bad_input(forest_dubins scenario "start_in_tree.json.*tree" --scenario ${PROJECT_SOURCE_DIR}/tests/env/data/start_in_tree.json)
+endif()

@@ -31,6 +31,7 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -72,5 +73,10 @@ void validateScenario(const Scenario& scenario, const std::string& origin = "<sc
 std::string scenarioToJson(const Scenario& scenario);
 /// Checks the scenario (validateScenario) and writes it to path; throws ScenarioError.
 void saveScenario(const Scenario& scenario, const std::string& path);
+
+/// The demos' default problem: a generated square forest (side size [m], trees trees, seed)
+/// with start and goal clearings in opposite corners (5% in from each), both headings 45 deg,
+/// turning radius rho [m]. Throws as generateForest and validateScenario do.
+Scenario cornerToCornerScenario(double size, int trees, double rho, std::uint64_t seed);
 
 }  // namespace gto::env

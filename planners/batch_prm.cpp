@@ -1,0 +1,367 @@
+// BatchPRMstar: rounds of samples, one BatchSteer call per round, A* over the directed roadmap.
+#include "planners/batch_prm.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <exception>
+#include <queue>
+#include <string>
+#include <unordered_set>
+#include <utility>
+
+#include <ompl/base/PlannerData.h>
+#include <ompl/base/goals/GoalState.h>
+#include <ompl/util/Console.h>
+
+namespace gto::planners {
+
+namespace ob = ompl::base;
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+bool positiveFinite(double v) { return v > 0 && std::isfinite(v); }
+
+}  // namespace
+
+BatchPRMstar::BatchPRMstar(const ob::SpaceInformationPtr& si, std::shared_ptr<steer::BatchSteer> steer)
+    : ob::Planner(si, "BatchPRMstar"),
+      steer_(std::move(steer)),
+      space_(&detail::checkSpaceAndSteer("BatchPRMstar", si, steer_.get())),
+      neighbors_(space_->rho()) {
+  pathStep_ = space_->rho() / 10.0;
+  specs_.recognizedGoal = ob::GOAL_STATE;
+  specs_.approximateSolutions = false;
+  specs_.optimizingPaths = true;
+  specs_.directed = true;
+  specs_.multithreaded = false;
+  specs_.canReportIntermediateSolutions = true;
+
+  declareParam<unsigned>("initial_samples", this, &BatchPRMstar::setInitialSamples, &BatchPRMstar::getInitialSamples,
+                         "1:1:100000");
+  declareParam<double>("growth_factor", this, &BatchPRMstar::setGrowthFactor, &BatchPRMstar::getGrowthFactor,
+                       "1.:0.5:8.");
+  declareParam<unsigned>("max_round_samples", this, &BatchPRMstar::setMaxRoundSamples,
+                         &BatchPRMstar::getMaxRoundSamples, "1:1:1000000");
+  declareParam<double>("k_factor", this, &BatchPRMstar::setKFactor, &BatchPRMstar::getKFactor, "0.1:0.1:4.");
+  declareParam<double>("heuristic_factor", this, &BatchPRMstar::setHeuristicFactor,
+                       &BatchPRMstar::getHeuristicFactor, "0.:0.01:0.99");
+  declareParam<double>("path_step", this, &BatchPRMstar::setPathStep, &BatchPRMstar::getPathStep, "0.001:0.01:10.");
+
+  // Polled by ompl::tools::Benchmark from another thread: atomics only.
+  addPlannerProgressProperty("iterations INTEGER", [this] { return std::to_string(roundCount_.load()); });
+  addPlannerProgressProperty("best cost REAL", [this] { return std::to_string(bestCost_.load()); });
+  addPlannerProgressProperty("edges solved INTEGER", [this] { return std::to_string(edgesSolved_.load()); });
+  addPlannerProgressProperty("vertices INTEGER", [this] { return std::to_string(vertexCount_.load()); });
+}
+
+BatchPRMstar::~BatchPRMstar() { freeRoadmap(); }
+
+// ---- Parameters: a bad value throws std::invalid_argument, which OMPL's ParamSet turns into
+// setParam() returning false with a warning (so Benchmark configurations cannot crash on it).
+
+void BatchPRMstar::setInitialSamples(unsigned n) {
+  if (n < 1) detail::refuseParameter(getName(), "initial_samples", ">= 1", n);
+  initialSamples_ = n;
+}
+
+void BatchPRMstar::setGrowthFactor(double f) {
+  if (!(f >= 1.0) || !std::isfinite(f)) detail::refuseParameter(getName(), "growth_factor", ">= 1 and finite", f);
+  growthFactor_ = f;
+}
+
+void BatchPRMstar::setMaxRoundSamples(unsigned n) {
+  if (n < 1) detail::refuseParameter(getName(), "max_round_samples", ">= 1", n);
+  maxRoundSamples_ = n;
+}
+
+void BatchPRMstar::setKFactor(double f) {
+  if (!positiveFinite(f)) detail::refuseParameter(getName(), "k_factor", "positive and finite", f);
+  kFactor_ = f;
+}
+
+void BatchPRMstar::setHeuristicFactor(double f) {
+  if (!(f >= 0.0 && f < 1.0)) detail::refuseParameter(getName(), "heuristic_factor", "in [0, 1)", f);
+  heuristicFactor_ = f;
+}
+
+void BatchPRMstar::setPathStep(double metres) {
+  if (!positiveFinite(metres)) detail::refuseParameter(getName(), "path_step", "positive and finite [m]", metres);
+  pathStep_ = metres;
+}
+
+// ---- Planner interface --------------------------------------------------------------------------
+
+void BatchPRMstar::setup() {
+  ob::Planner::setup();
+  if (!sampler_) sampler_ = si_->allocValidStateSampler();
+}
+
+void BatchPRMstar::freeRoadmap() {
+  for (ob::State* s : states_) si_->freeState(s);
+  states_.clear();
+  out_.clear();
+  startIds_.clear();
+  pendingIds_.clear();
+  haveGoal_ = false;
+  neighbors_.clear();
+  edgeCount_ = 0;
+  bestCost_ = std::numeric_limits<double>::infinity();
+  vertexCount_ = 0;
+}
+
+void BatchPRMstar::clear() {
+  ob::Planner::clear();
+  freeRoadmap();
+  rounds_.clear();
+  roundCount_ = 0;
+  edgesSolved_ = 0;
+}
+
+std::size_t BatchPRMstar::addVertex(const ob::State* state) {
+  states_.push_back(si_->cloneState(state));
+  out_.emplace_back();
+  const std::size_t id = neighbors_.add(steer::DubinsCarSpace::pose(state));
+  vertexCount_ = states_.size();
+  return id;
+}
+
+ob::PlannerStatus BatchPRMstar::solve(const ob::PlannerTerminationCondition& ptc) {
+  const detail::ProblemStates problem = detail::checkProblem(getName(), si_, pdef_);
+  if (problem.status != ob::PlannerStatus::UNKNOWN) return problem.status;
+  if (!isSetup()) setup();
+  opt_ = detail::pathLengthObjective(getName(), si_, pdef_);
+
+  // A roadmap grown for another goal state is of no use for this one's connections.
+  if (haveGoal_ && !si_->equalStates(states_[goalId_], problem.goal)) {
+    OMPL_INFORM("%s: the goal state changed; starting a new roadmap", getName().c_str());
+    freeRoadmap();
+    rounds_.clear();  // round sizes start again from initial_samples
+    pis_.restart();   // the start states again, for the new roadmap
+  }
+  while (const ob::State* s = pis_.nextStart()) {
+    const bool known = std::any_of(startIds_.begin(), startIds_.end(),
+                                   [&](std::size_t id) { return si_->equalStates(states_[id], s); });
+    if (known) continue;
+    const std::size_t id = addVertex(s);
+    startIds_.push_back(id);
+    pendingIds_.push_back(id);
+  }
+  if (startIds_.empty()) {
+    OMPL_ERROR("%s: there are no valid start states", getName().c_str());
+    return ob::PlannerStatus::INVALID_START;
+  }
+  if (!haveGoal_) {
+    goalId_ = addVertex(problem.goal);
+    haveGoal_ = true;
+    pendingIds_.push_back(goalId_);
+  }
+
+  // A start that already satisfies the goal needs no motion at all.
+  for (std::size_t id : startIds_) {
+    if (bestCost_.load() > 0 && pdef_->getGoal()->isSatisfied(states_[id])) {
+      bestCost_ = 0.0;
+      const std::vector<const ob::State*> vertices{states_[id]};
+      detail::reportSolution(this, pdef_, opt_, detail::solutionPath(si_, vertices, {}, pathStep_ / space_->car().speed),
+                             vertices, 0.0);
+    }
+  }
+
+  OMPL_INFORM("%s: starting with %zu vertices and %zu edges", getName().c_str(), states_.size(), edgeCount_);
+  try {
+    // Cost 0 (a start in the goal) cannot improve; the objective may be satisfied earlier.
+    while (!ptc && bestCost_.load() > 0 && !opt_->isSatisfied(ob::Cost(bestCost_.load()))) {
+      if (!runRound(ptc)) break;
+    }
+  } catch (const std::exception& e) {
+    // A batch-wide steering failure (e.g. a CUDA error): report it, keep what was found.
+    OMPL_ERROR("%s: steering failed: %s", getName().c_str(), e.what());
+    return std::isfinite(bestCost_.load()) ? ob::PlannerStatus::EXACT_SOLUTION : ob::PlannerStatus::CRASH;
+  }
+  OMPL_INFORM("%s: %zu rounds, %zu vertices, %zu edges, best cost %g", getName().c_str(), rounds_.size(),
+              states_.size(), edgeCount_, bestCost_.load());
+  return std::isfinite(bestCost_.load()) ? ob::PlannerStatus::EXACT_SOLUTION : ob::PlannerStatus::TIMEOUT;
+}
+
+bool BatchPRMstar::runRound(const ob::PlannerTerminationCondition& ptc) {
+  // 1. This round's samples: n_0 growth^r, capped. Sampled before anything joins the roadmap,
+  // so that a round stopped here leaves no vertex without its candidate edges.
+  const double wanted = std::min(static_cast<double>(maxRoundSamples_),
+                                 std::round(initialSamples_ * std::pow(growthFactor_, static_cast<double>(rounds_.size()))));
+  const std::size_t m = static_cast<std::size_t>(std::max(1.0, wanted));
+  std::vector<ob::State*> fresh;
+  fresh.reserve(m);
+  ob::State* scratch = si_->allocState();
+  while (fresh.size() < m && !ptc) {
+    if (sampler_->sample(scratch)) {
+      fresh.push_back(scratch);
+      scratch = si_->allocState();
+    }
+  }
+  si_->freeState(scratch);
+  if (fresh.size() < m) {
+    for (ob::State* s : fresh) si_->freeState(s);
+    return false;
+  }
+
+  // 2. New vertices and their candidate edges by the Dubins lower bound, both directions.
+  std::vector<std::size_t> freshIds = std::move(pendingIds_);
+  pendingIds_.clear();
+  for (ob::State* s : fresh) {
+    states_.push_back(s);
+    out_.emplace_back();
+    freshIds.push_back(neighbors_.add(steer::DubinsCarSpace::pose(s)));
+  }
+  vertexCount_ = states_.size();
+  const std::size_t k = detail::kNearestCount(kFactor_, si_->getStateDimension(), states_.size());
+  std::vector<char> isStart(states_.size(), 0);
+  for (std::size_t id : startIds_) isStart[id] = 1;
+  // Nothing needs to reach a start (a path through it is never better than one from it) or
+  // leave the goal (paths end there).
+  const auto useful = [&](std::size_t from, std::size_t to) { return !isStart[to] && from != goalId_; };
+  std::unordered_set<std::uint64_t> seen;
+  std::vector<std::pair<std::size_t, std::size_t>> candidates;
+  std::vector<steer::PosePair> pairs;
+  std::vector<detail::Neighbor> outN, inN;
+  const auto propose = [&](std::size_t from, std::size_t to) {
+    if (!useful(from, to) || !seen.insert(detail::edgeKey(from, to)).second) return;
+    candidates.emplace_back(from, to);
+    pairs.push_back({neighbors_.pose(from), neighbors_.pose(to)});
+  };
+  for (std::size_t v : freshIds) {
+    neighbors_.nearest(neighbors_.pose(v), k, k, &outN, &inN);
+    for (const detail::Neighbor& n : outN) propose(v, n.id);
+    for (const detail::Neighbor& n : inN) propose(n.id, v);
+  }
+
+  // 3. One batch for the whole round; certified edges join the roadmap.
+  PrmRound round;
+  round.samples = m;
+  round.candidateEdges = pairs.size();
+  const Clock::time_point t0 = Clock::now();
+  std::vector<steer::SteerEdge> results = steer_->steer(pairs);
+  round.steerSeconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  edgesSolved_ += pairs.size();
+  for (std::size_t i = 0; i < results.size(); ++i) {
+    if (!results[i].cert.certified) continue;
+    Edge e;
+    e.to = candidates[i].second;
+    e.cost = results[i].result.cost;
+    e.trajectory = std::make_shared<const Trajectory>(std::move(results[i].result.trajectory));
+    out_[candidates[i].first].push_back(std::move(e));
+    ++round.certifiedEdges;
+  }
+  edgeCount_ += round.certifiedEdges;
+
+  // 4. Search; keep the better path.
+  std::vector<EdgeRef> path;
+  double cost = 0;
+  denseRejected_ = 0;
+  if (searchBestPath(&path, &cost) && cost < bestCost_.load()) {
+    bestCost_ = cost;
+    reportPath(path, cost);
+  }
+  round.vertices = states_.size();
+  round.edges = edgeCount_;
+  round.bestCost = bestCost_.load();
+  round.denseRejected = denseRejected_;
+  rounds_.push_back(round);
+  roundCount_ = rounds_.size();
+  OMPL_DEBUG("%s: round %zu: %zu samples, %zu candidates, %zu certified (%.3f s), best cost %g", getName().c_str(),
+             rounds_.size(), m, round.candidateEdges, round.certifiedEdges, round.steerSeconds, round.bestCost);
+  return true;
+}
+
+bool BatchPRMstar::astar(std::vector<EdgeRef>* path, double* cost) const {
+  const std::size_t n = states_.size();
+  const double inf = std::numeric_limits<double>::infinity();
+  const steer::Pose goal = neighbors_.pose(goalId_);
+  std::vector<double> g(n, inf), h(n, -1.0);
+  std::vector<EdgeRef> via(n);
+  const auto heuristic = [&](std::size_t v) {
+    if (h[v] < 0) h[v] = v == goalId_ ? 0.0 : heuristicFactor_ * neighbors_.bound(neighbors_.pose(v), goal);
+    return h[v];
+  };
+  using Item = std::pair<double, std::size_t>;  // (g + h, vertex)
+  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> open;
+  for (std::size_t s : startIds_) {
+    g[s] = 0;
+    open.emplace(heuristic(s), s);
+  }
+  while (!open.empty()) {
+    const auto [f, v] = open.top();
+    open.pop();
+    if (f > g[v] + heuristic(v)) continue;  // stale entry: v was reached more cheaply since
+    if (v == goalId_) break;
+    for (std::size_t i = 0; i < out_[v].size(); ++i) {
+      const Edge& e = out_[v][i];
+      if (e.denseCheck == 2) continue;
+      const double ng = g[v] + e.cost;
+      if (ng < g[e.to]) {  // also reopens a closed vertex (only if the heuristic is inconsistent)
+        g[e.to] = ng;
+        via[e.to] = EdgeRef{v, i};
+        open.emplace(ng + heuristic(e.to), e.to);
+      }
+    }
+  }
+  if (!std::isfinite(g[goalId_])) return false;
+  // Back from the goal to the start it was reached from (starts have no in-edges).
+  std::vector<char> isStart(n, 0);
+  for (std::size_t s : startIds_) isStart[s] = 1;
+  path->clear();
+  for (std::size_t v = goalId_; !isStart[v]; v = via[v].from) path->push_back(via[v]);
+  std::reverse(path->begin(), path->end());
+  *cost = g[goalId_];
+  return true;
+}
+
+bool BatchPRMstar::searchBestPath(std::vector<EdgeRef>* path, double* cost) {
+  const double dt = pathStep_ / space_->car().speed;
+  for (;;) {
+    if (!astar(path, cost)) return false;
+    bool allValid = true;
+    for (const EdgeRef& r : *path) {
+      Edge& e = out_[r.from][r.index];
+      if (e.denseCheck == 0) e.denseCheck = detail::denseStatesValid(*si_, *space_, *e.trajectory, dt) ? 1 : 2;
+      if (e.denseCheck == 2) {
+        allValid = false;
+        --edgeCount_;
+        ++denseRejected_;
+        OMPL_DEBUG("%s: edge %zu -> %zu is certified by BatchSteer but a dense state is invalid in the "
+                   "SpaceInformation; dropped",
+                   getName().c_str(), r.from, e.to);
+      }
+    }
+    if (allValid) return true;
+  }
+}
+
+void BatchPRMstar::reportPath(const std::vector<EdgeRef>& path, double cost) {
+  std::vector<const ob::State*> vertices{states_[path.front().from]};
+  std::vector<const Trajectory*> edges;
+  for (const EdgeRef& r : path) {
+    const Edge& e = out_[r.from][r.index];
+    vertices.push_back(states_[e.to]);
+    edges.push_back(e.trajectory.get());
+  }
+  detail::reportSolution(this, pdef_, opt_, detail::solutionPath(si_, vertices, edges, pathStep_ / space_->car().speed),
+                         vertices, cost);
+}
+
+void BatchPRMstar::getPlannerData(ob::PlannerData& data) const {
+  ob::Planner::getPlannerData(data);
+  for (std::size_t id : startIds_) data.addStartVertex(ob::PlannerDataVertex(states_[id]));
+  if (haveGoal_) data.addGoalVertex(ob::PlannerDataVertex(states_[goalId_]));
+  for (const ob::State* s : states_) data.addVertex(ob::PlannerDataVertex(s));
+  for (std::size_t a = 0; a < out_.size(); ++a)
+    for (const Edge& e : out_[a])
+      if (e.denseCheck != 2)
+        data.addEdge(ob::PlannerDataVertex(states_[a]), ob::PlannerDataVertex(states_[e.to]), ob::PlannerDataEdge(),
+                     ob::Cost(e.cost));
+  data.properties["rounds INTEGER"] = std::to_string(rounds_.size());
+  data.properties["edges solved INTEGER"] = std::to_string(edgesSolved_.load());
+}
+
+}  // namespace gto::planners

@@ -1,0 +1,257 @@
+// Shared parts of the batch planners: input checks, Dubins k-nearest, dense edge checks and
+// solution paths.
+#include "planners/planner_common.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+#include <ompl/base/goals/GoalState.h>
+#include <ompl/base/objectives/PathLengthOptimizationObjective.h>
+#include <ompl/util/Console.h>
+#include <ompl/util/Exception.h>
+
+#include "gto/steer/optimized_adapter.h"
+
+namespace gto::planners::detail {
+
+namespace ob = ompl::base;
+
+double kNearestConstant(unsigned dimension) {
+  return std::exp(1.0) * (1.0 + 1.0 / static_cast<double>(std::max(1u, dimension)));
+}
+
+std::size_t kNearestCount(double factor, unsigned dimension, std::size_t n) {
+  const double k = std::ceil(factor * kNearestConstant(dimension) * std::log(static_cast<double>(std::max<std::size_t>(n, 1))));
+  return k >= 1 ? static_cast<std::size_t>(k) : 1;
+}
+
+const steer::DubinsCarSpace& checkSpaceAndSteer(const std::string& planner, const ob::SpaceInformationPtr& si,
+                                                const steer::BatchSteer* steer) {
+  if (!si) throw ompl::Exception(planner, "no SpaceInformation");
+  if (steer == nullptr) throw ompl::Exception(planner, "no BatchSteer (null)");
+  const auto* space = dynamic_cast<const steer::DubinsCarSpace*>(si->getStateSpace().get());
+  if (space == nullptr)
+    throw ompl::Exception(planner, "the state space '" + si->getStateSpace()->getName() +
+                                       "' is not a gto::steer::DubinsCarSpace (the car's SE(2) with its "
+                                       "Dubins lower bound)");
+  const DubinsCar& car = steer->car();
+  if (space->car().rho != car.rho || space->car().speed != car.speed)
+    throw ompl::Exception(planner, "the DubinsCarSpace's car (rho " + std::to_string(space->car().rho) + " m, speed " +
+                                       std::to_string(space->car().speed) + " m/s) differs from BatchSteer's (rho " +
+                                       std::to_string(car.rho) + " m, speed " + std::to_string(car.speed) + " m/s)");
+  if (steer->config().solve.cost != CostKind::kPathLength)
+    throw ompl::Exception(planner, "BatchSteer must optimize path length (SolveOptions::cost = kPathLength): the "
+                                   "planner adds edge costs as lengths");
+  return *space;
+}
+
+void refuseParameter(const std::string& planner, const std::string& name, const std::string& rule, double value) {
+  std::ostringstream msg;
+  msg << planner << ": " << name << " must be " << rule << " (got " << value << ")";
+  throw std::invalid_argument(msg.str());
+}
+
+ProblemStates checkProblem(const std::string& planner, const ob::SpaceInformationPtr& si,
+                           const ob::ProblemDefinitionPtr& pdef) {
+  ProblemStates out;
+  if (!pdef) {
+    OMPL_ERROR("%s: no problem definition set", planner.c_str());
+    out.status = ob::PlannerStatus::ABORT;
+    return out;
+  }
+  if (!pdef->getGoal()) {
+    OMPL_ERROR("%s: no goal set", planner.c_str());
+    out.status = ob::PlannerStatus::INVALID_GOAL;
+    return out;
+  }
+  const auto* goal = dynamic_cast<const ob::GoalState*>(pdef->getGoal().get());
+  if (goal == nullptr) {
+    OMPL_ERROR("%s: the goal must be an ompl::base::GoalState (one goal pose to connect to)", planner.c_str());
+    out.status = ob::PlannerStatus::UNRECOGNIZED_GOAL_TYPE;
+    return out;
+  }
+  const ob::State* g = goal->getState();
+  if (g == nullptr || !si->satisfiesBounds(g) || !si->isValid(g)) {
+    OMPL_ERROR("%s: the goal state is %s", planner.c_str(),
+               g == nullptr ? "not set" : (!si->satisfiesBounds(g) ? "out of bounds" : "invalid"));
+    out.status = ob::PlannerStatus::INVALID_GOAL;
+    return out;
+  }
+  const steer::Pose p = steer::DubinsCarSpace::pose(g);
+  if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2])) {
+    OMPL_ERROR("%s: the goal state is not finite", planner.c_str());
+    out.status = ob::PlannerStatus::INVALID_GOAL;
+    return out;
+  }
+  out.goal = g;
+  return out;
+}
+
+ob::OptimizationObjectivePtr pathLengthObjective(const std::string& planner, const ob::SpaceInformationPtr& si,
+                                                 const ob::ProblemDefinitionPtr& pdef) {
+  const ob::OptimizationObjectivePtr& given = pdef->getOptimizationObjective();
+  if (given && (dynamic_cast<const ob::PathLengthOptimizationObjective*>(given.get()) != nullptr ||
+                dynamic_cast<const steer::OptimizedCostObjective*>(given.get()) != nullptr))
+    return given;
+  auto own = std::make_shared<ob::PathLengthOptimizationObjective>(si);
+  if (given) {
+    OMPL_WARN("%s: minimizes path length only; the problem's objective '%s' is not used (costs are reported as "
+              "path length [m])",
+              planner.c_str(), given->getDescription().c_str());
+  } else {
+    OMPL_INFORM("%s: no optimization objective specified; defaulting to path length", planner.c_str());
+    pdef->setOptimizationObjective(own);
+  }
+  return own;
+}
+
+// ---- DubinsNeighbors --------------------------------------------------------------------------
+
+DubinsNeighbors::DubinsNeighbors(double rho) : rho_(rho) {
+  gnat_.setDistanceFunction([this](const std::size_t& a, const std::size_t& b) { return euclid(a, b); });
+}
+
+void DubinsNeighbors::clear() {
+  gnat_.clear();
+  poses_.clear();
+}
+
+std::size_t DubinsNeighbors::add(const steer::Pose& p) {
+  poses_.push_back(p);
+  const std::size_t id = poses_.size() - 1;
+  gnat_.add(id);
+  return id;
+}
+
+double DubinsNeighbors::euclid(std::size_t a, std::size_t b) const {
+  const steer::Pose& pa = a == kQuery ? query_ : poses_[a];
+  const steer::Pose& pb = b == kQuery ? query_ : poses_[b];
+  return std::hypot(pb[0] - pa[0], pb[1] - pa[1]);
+}
+
+double DubinsNeighbors::bound(const steer::Pose& a, const steer::Pose& b) const {
+  const DubinsPath<double> p = steer::analyticDubinsPath(a, b, rho_);
+  return p.valid ? p.length() : std::numeric_limits<double>::infinity();
+}
+
+namespace {
+
+/// Sorts v by bound (ties by id, for determinism) and keeps the first k.
+void keepSmallest(std::vector<Neighbor>* v, std::size_t k) {
+  const auto less = [](const Neighbor& a, const Neighbor& b) { return a.bound < b.bound || (a.bound == b.bound && a.id < b.id); };
+  if (v->size() > k) {
+    std::nth_element(v->begin(), v->begin() + static_cast<std::ptrdiff_t>(k), v->end(), less);
+    v->resize(k);
+  }
+  std::sort(v->begin(), v->end(), less);
+}
+
+}  // namespace
+
+void DubinsNeighbors::nearest(const steer::Pose& q, std::size_t kOut, std::size_t kIn, std::vector<Neighbor>* out,
+                              std::vector<Neighbor>* in) {
+  if (out != nullptr) out->clear();
+  if (in != nullptr) in->clear();
+  if (kOut == 0 && kIn == 0) return;
+  if (poses_.empty()) return;
+  query_ = q;
+  std::vector<Neighbor> outAll, inAll;
+  // Bounds of both directions for every id in scratch_; equal poses left out.
+  const auto evaluate = [&](const std::vector<std::size_t>& ids) {
+    outAll.clear();
+    inAll.clear();
+    for (std::size_t id : ids) {
+      const steer::Pose& p = poses_[id];
+      if (steer::sameDubinsPose(q, p, rho_)) continue;
+      if (kOut > 0) outAll.push_back({id, bound(q, p)});
+      if (kIn > 0) inAll.push_back({id, bound(p, q)});
+    }
+  };
+  // 1. The Euclidean-nearest (one more for the query's own pose when it is a vertex).
+  const std::size_t k = std::max(kOut, kIn);
+  gnat_.nearestK(kQuery, std::min(k + 1, poses_.size()), scratch_);
+  evaluate(scratch_);
+  if (scratch_.size() < poses_.size()) {
+    // 2. The k-th bound of each direction is at least the true k-th; a vertex below it has a
+    // Euclidean distance below it too. Without k candidates in a direction, all are needed.
+    double radius = std::numeric_limits<double>::infinity();
+    if (outAll.size() >= kOut && inAll.size() >= kIn) {
+      radius = 0;
+      if (kOut > 0) {
+        keepSmallest(&outAll, kOut);
+        radius = std::max(radius, outAll.back().bound);
+      }
+      if (kIn > 0) {
+        keepSmallest(&inAll, kIn);
+        radius = std::max(radius, inAll.back().bound);
+      }
+    }
+    if (std::isfinite(radius))
+      gnat_.nearestR(kQuery, radius, scratch_);
+    else
+      gnat_.list(scratch_);
+    evaluate(scratch_);
+  }
+  if (out != nullptr && kOut > 0) {
+    keepSmallest(&outAll, kOut);
+    *out = std::move(outAll);
+  }
+  if (in != nullptr && kIn > 0) {
+    keepSmallest(&inAll, kIn);
+    *in = std::move(inAll);
+  }
+}
+
+// ---- Dense states and solution paths ----------------------------------------------------------
+
+std::vector<double> denseTimes(const Trajectory& trajectory, double dt) {
+  std::vector<double> times;
+  if (trajectory.times.empty()) return times;
+  const double tf = trajectory.times.back();
+  for (std::size_t k = 0; static_cast<double>(k) * dt < tf; ++k) times.push_back(static_cast<double>(k) * dt);
+  times.push_back(tf);
+  return times;
+}
+
+bool denseStatesValid(const ob::SpaceInformation& si, const steer::DubinsCarSpace& space, const Trajectory& trajectory,
+                      double dt) {
+  const std::vector<double> times = denseTimes(trajectory, dt);
+  ob::State* s = si.allocState();
+  bool ok = true;
+  for (std::size_t i = 1; ok && i + 1 < times.size(); ++i) {
+    space.setPose(s, trajectory.stateAt(times[i]));
+    ok = si.satisfiesBounds(s) && si.isValid(s);
+  }
+  si.freeState(s);
+  return ok;
+}
+
+std::shared_ptr<ompl::geometric::PathGeometric> solutionPath(const ob::SpaceInformationPtr& si,
+                                                             const std::vector<const ob::State*>& vertices,
+                                                             const std::vector<const Trajectory*>& edges, double dt) {
+  auto path = std::make_shared<ompl::geometric::PathGeometric>(si);
+  path->append(vertices.front());
+  for (std::size_t i = 0; i < edges.size(); ++i) {
+    const ompl::geometric::PathGeometric dense = steer::toPathGeometric(si, *edges[i], dt);
+    // States 1 .. n-2 are the edge's interior; the joint is the vertex itself.
+    for (std::size_t j = 1; j + 1 < dense.getStateCount(); ++j) path->append(dense.getState(j));
+    path->append(vertices[i + 1]);
+  }
+  return path;
+}
+
+void reportSolution(const ob::Planner* planner, const ob::ProblemDefinitionPtr& pdef,
+                    const ob::OptimizationObjectivePtr& opt,
+                    const std::shared_ptr<ompl::geometric::PathGeometric>& path,
+                    const std::vector<const ob::State*>& vertices, double cost) {
+  ob::PlannerSolution sol(path);
+  sol.setPlannerName(planner->getName());
+  sol.setOptimized(opt, ob::Cost(cost), opt->isSatisfied(ob::Cost(cost)));
+  pdef->addSolutionPath(sol);
+  if (const auto& callback = pdef->getIntermediateSolutionCallback()) callback(planner, vertices, ob::Cost(cost));
+}
+
+}  // namespace gto::planners::detail

@@ -1,0 +1,148 @@
+/// @file
+/// What BatchPRMstar and BatchRRTstar share: the checks of their inputs, the exact k-nearest
+/// search by the analytic Dubins lower bound, the dense check of an edge against the
+/// SpaceInformation, and the solution path built from optimized edge trajectories.
+/// Internal to planners/ (namespace detail); not installed.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <ompl/base/OptimizationObjective.h>
+#include <ompl/base/Planner.h>
+#include <ompl/base/PlannerStatus.h>
+#include <ompl/base/ProblemDefinition.h>
+#include <ompl/base/SpaceInformation.h>
+#include <ompl/datastructures/NearestNeighborsGNAT.h>
+#include <ompl/geometric/PathGeometric.h>
+
+#include "gto/colloc/edge.h"
+#include "gto/steer/batch_steer.h"
+#include "gto/steer/dubins_space.h"
+
+namespace gto::planners::detail {
+
+/// k_PRM* = k_RRT* = e (1 + 1/d) for a d-dimensional space (Karaman & Frazzoli 2011): the
+/// smallest constant for which k-nearest connection is asymptotically optimal.
+double kNearestConstant(unsigned dimension);
+
+/// ceil(factor * e (1 + 1/d) * log(n)), at least 1: the k of PRM* and k-nearest RRT*.
+std::size_t kNearestCount(double factor, unsigned dimension, std::size_t n);
+
+/// The DubinsCarSpace of si, after checking it against steer (same turning radius and speed,
+/// path-length cost); throws ompl::Exception(planner, why) otherwise or if steer is null.
+const steer::DubinsCarSpace& checkSpaceAndSteer(const std::string& planner, const ompl::base::SpaceInformationPtr& si,
+                                                const steer::BatchSteer* steer);
+
+/// Throws std::invalid_argument("<planner>: <name> must be <rule> (got <value>)"), for the
+/// parameter setters; OMPL's ParamSet::setParam catches it and returns false with a warning.
+[[noreturn]] void refuseParameter(const std::string& planner, const std::string& name, const std::string& rule,
+                                  double value);
+
+/// The start and goal of a problem, or why not: what both planners check before planning.
+struct ProblemStates {
+  ompl::base::PlannerStatus status{ompl::base::PlannerStatus::UNKNOWN};  ///< UNKNOWN when usable
+  const ompl::base::State* goal = nullptr;  ///< the GoalState's state (owned by the goal)
+};
+
+/// Checks the problem definition: present, with a GoalState whose state is finite, in bounds
+/// and valid by si's checker. Logs the reason with OMPL_ERROR and returns the status to give
+/// (ABORT: no problem definition; INVALID_GOAL: no goal or a bad goal state;
+/// UNRECOGNIZED_GOAL_TYPE: another kind of goal); status UNKNOWN means go ahead.
+ProblemStates checkProblem(const std::string& planner, const ompl::base::SpaceInformationPtr& si,
+                           const ompl::base::ProblemDefinitionPtr& pdef);
+
+/// The objective solution costs are reported in: pdef's if it measures path length in metres
+/// (a PathLengthOptimizationObjective or the adapter's OptimizedCostObjective), else a new
+/// PathLengthOptimizationObjective (logged: these planners minimize path length only).
+/// Sets pdef's objective when it has none, as OMPL's optimizing planners do.
+ompl::base::OptimizationObjectivePtr pathLengthObjective(const std::string& planner,
+                                                         const ompl::base::SpaceInformationPtr& si,
+                                                         const ompl::base::ProblemDefinitionPtr& pdef);
+
+/// A vertex found by DubinsNeighbors and its lower bound [m].
+struct Neighbor {
+  std::size_t id = 0;  ///< vertex id (order of add())
+  double bound = 0;    ///< analytic Dubins length in the direction asked [m]
+};
+
+/// Exact k-nearest search by the analytic Dubins length, both directions, over a growing set
+/// of poses. The Dubins length is neither symmetric nor a metric, so no metric tree can hold
+/// it; but it is at least the Euclidean distance of the positions, which is a metric. So a
+/// GNAT over positions gives the k Euclidean-nearest, whose k-th Dubins length b bounds the
+/// k-th smallest Dubins length; every vertex that can beat it lies within Euclidean radius b,
+/// and those (GNAT's nearestR) are ranked by their Dubins lengths. Not thread-safe.
+class DubinsNeighbors {
+ public:
+  /// Search at turning radius rho [m] (> 0).
+  explicit DubinsNeighbors(double rho);
+  /// Not copyable: the GNAT's distance function refers to this object.
+  DubinsNeighbors(const DubinsNeighbors&) = delete;
+  /// Not copyable: the GNAT's distance function refers to this object.
+  DubinsNeighbors& operator=(const DubinsNeighbors&) = delete;
+
+  /// Forgets every pose.
+  void clear();
+  /// Adds a pose; its id is the number of poses added before it.
+  std::size_t add(const steer::Pose& p);
+  /// Number of poses.
+  std::size_t size() const { return poses_.size(); }
+  /// Pose of vertex id.
+  const steer::Pose& pose(std::size_t id) const { return poses_[id]; }
+  /// Analytic Dubins length a -> b [m] (the planners' lower bound on an optimized edge).
+  double bound(const steer::Pose& a, const steer::Pose& b) const;
+
+  /// The kOut vertices v with the smallest bound(q, v) into *out and the kIn with the smallest
+  /// bound(v, q) into *in, each sorted by bound; poses equal to q (sameDubinsPose) are left
+  /// out, as no edge joins them. kOut = 0 or kIn = 0 skips that direction (out or in may then
+  /// be null). Fewer are returned only when there are fewer vertices.
+  void nearest(const steer::Pose& q, std::size_t kOut, std::size_t kIn, std::vector<Neighbor>* out,
+               std::vector<Neighbor>* in);
+
+ private:
+  /// Id that stands for the query pose in GNAT's distance function.
+  static constexpr std::size_t kQuery = static_cast<std::size_t>(-1);
+  double euclid(std::size_t a, std::size_t b) const;
+
+  double rho_;
+  std::vector<steer::Pose> poses_;
+  steer::Pose query_{};
+  ompl::NearestNeighborsGNAT<std::size_t> gnat_;
+  std::vector<std::size_t> scratch_;
+};
+
+/// The times 0, dt, 2 dt, ..., t_f of a trajectory's dense states (t_f always included).
+std::vector<double> denseTimes(const Trajectory& trajectory, double dt);
+
+/// True if every dense state of the trajectory (denseTimes(dt)) is in si's bounds and valid
+/// by si's checker: the edge's states as the solution path will show them. The end states
+/// are the edge's vertices, checked when they were added, and are skipped.
+bool denseStatesValid(const ompl::base::SpaceInformation& si, const steer::DubinsCarSpace& space,
+                      const Trajectory& trajectory, double dt);
+
+/// The solution path through vertices[0], ..., vertices[n] along edges[i] (vertices[i] ->
+/// vertices[i + 1]): each edge's optimized trajectory densified at time step dt
+/// (steer::toPathGeometric), joints shared, and the vertices' states written exactly at the
+/// joints (the solver's end knots equal them only up to rounding). One vertex and no edge
+/// give a one-state path.
+std::shared_ptr<ompl::geometric::PathGeometric> solutionPath(const ompl::base::SpaceInformationPtr& si,
+                                                             const std::vector<const ompl::base::State*>& vertices,
+                                                             const std::vector<const Trajectory*>& edges, double dt);
+
+/// Adds path as an exact solution named planner with cost [m] in objective opt (so that the
+/// problem definition ranks solutions by it), and reports it to pdef's intermediate-solution
+/// callback if one is set.
+void reportSolution(const ompl::base::Planner* planner, const ompl::base::ProblemDefinitionPtr& pdef,
+                    const ompl::base::OptimizationObjectivePtr& opt,
+                    const std::shared_ptr<ompl::geometric::PathGeometric>& path,
+                    const std::vector<const ompl::base::State*>& vertices, double cost);
+
+/// A directed pair of vertex ids as one key (ids below 2^32).
+inline std::uint64_t edgeKey(std::size_t from, std::size_t to) {
+  return (static_cast<std::uint64_t>(from) << 32) | static_cast<std::uint64_t>(to);
+}
+
+}  // namespace gto::planners::detail
