@@ -25,6 +25,7 @@
 
 #include "backend_factory.h"
 #include "gto/colloc/backend.h"
+#include "gto/colloc/dubins_edge.h"
 
 namespace {
 
@@ -124,10 +125,10 @@ Row measure(gto::SteerBackend& be, const std::vector<gto::EdgeQuery>& qs, const 
   row.minSeconds = *std::min_element(t.begin(), t.end());
   row.maxSeconds = *std::max_element(t.begin(), t.end());
   long iters = 0, starts = 0, conv = 0;
-  for (const auto& e : res) {
-    iters += e.totalIterations;
-    starts += opt.starts + (opt.dubinsWarmStart ? 1 : 0);
-    conv += e.status == gto::EdgeStatus::kConverged;
+  for (std::size_t i = 0; i < res.size(); ++i) {
+    iters += res[i].totalIterations;
+    starts += gto::edgeStartCount(qs[i], opt);  // the solvers' own count
+    conv += res[i].status == gto::EdgeStatus::kConverged;
   }
   row.itersPerStart = starts ? double(iters) / double(starts) : 0.0;
   row.convergedShare = res.empty() ? 0.0 : double(conv) / double(res.size());

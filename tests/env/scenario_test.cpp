@@ -261,3 +261,37 @@ TEST(ScenarioFile, SaveRefusesBadScenariosAndBadPaths) {
 }
 
 }  // namespace
+
+namespace {
+
+// The demos' default problem: corners, headings, the tree count and the clearings, and the
+// same forest for the same seed (a different one for another seed).
+TEST(ScenarioDefault, CornerToCornerIsTheGeneratedForestWithClearCorners) {
+  const Scenario s = gto::env::cornerToCornerScenario(100, 150, 5, 3);
+  EXPECT_EQ(s.forest.trees().size(), 150u);
+  EXPECT_DOUBLE_EQ(s.rho, 5.0);
+  EXPECT_DOUBLE_EQ(s.start[0], 5.0);
+  EXPECT_DOUBLE_EQ(s.start[1], 5.0);
+  EXPECT_DOUBLE_EQ(s.goal[0], 95.0);
+  EXPECT_DOUBLE_EQ(s.goal[1], 95.0);
+  EXPECT_NEAR(s.start[2], M_PI / 4, 1e-15);
+  EXPECT_NEAR(s.goal[2], M_PI / 4, 1e-15);
+  EXPECT_GE(s.forest.treeClearance(s.start[0], s.start[1]), 8.0);
+  EXPECT_GE(s.forest.treeClearance(s.goal[0], s.goal[1]), 8.0);
+  const Scenario again = gto::env::cornerToCornerScenario(100, 150, 5, 3);
+  const Scenario other = gto::env::cornerToCornerScenario(100, 150, 5, 4);
+  bool same = true, differs = false;
+  for (std::size_t i = 0; i < s.forest.trees().size(); ++i) {
+    const auto &a = s.forest.trees()[i], &b = again.forest.trees()[i], &c = other.forest.trees()[i];
+    same = same && a.x == b.x && a.y == b.y && a.radius == b.radius;
+    differs = differs || a.x != c.x;
+  }
+  EXPECT_TRUE(same);
+  EXPECT_TRUE(differs);
+  // A small forest scales its clearings (8% of the side).
+  const Scenario small = gto::env::cornerToCornerScenario(40, 12, 3, 1);
+  EXPECT_GE(small.forest.treeClearance(2, 2), 0.08 * 40);
+  EXPECT_THROW(gto::env::cornerToCornerScenario(10, 100000, 1, 1), std::exception);  // cannot fit
+}
+
+}  // namespace

@@ -533,6 +533,7 @@ TEST(BatchPlanners, ParametersRoundTripThroughParams) {
   EXPECT_THROW(prm.setGrowthFactor(std::numeric_limits<double>::infinity()), std::invalid_argument);
   try {
     prm.setHeuristicFactor(1.0);
+    ADD_FAILURE() << "setHeuristicFactor(1.0) did not throw";
   } catch (const std::invalid_argument& e) {
     EXPECT_EQ(std::string(e.what()), "BatchPRMstar: heuristic_factor must be in [0, 1) (got 1)");
   }
@@ -580,6 +581,7 @@ TEST(BatchPlanners, RejectBadSpacesAndSteering) {
   EXPECT_THROW(gto::planners::BatchRRTstar(p.si, nullptr), ompl::Exception);
   try {
     gto::planners::BatchPRMstar planner(plainSi, p.steer);
+    ADD_FAILURE() << "a plain SE2 space was accepted";
   } catch (const ompl::Exception& e) {
     EXPECT_NE(std::string(e.what()).find("DubinsCarSpace"), std::string::npos) << e.what();
   }
