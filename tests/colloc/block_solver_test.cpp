@@ -4,6 +4,7 @@
 // for bit. The thread count only reorders the reductions: same statuses, same optimum.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <vector>
@@ -133,6 +134,37 @@ TEST(DubinsBlockSolver, WorkspaceLayoutIsAlignedAndDisjoint) {
         EXPECT_TRUE(pa + ranges[a].size <= pb || pb + ranges[b].size <= pa) << "arrays " << a << ", " << b;
       }
     }
+    // The elimination scratch may overlap only the arrays that are dead during factor().
+    const auto* pe = reinterpret_cast<const unsigned char*>(w.elim);
+    const std::size_t eSize = std::size_t(gto::DubinsBlockWork<double>::elimCount(n)) * sizeof(*w.elim);
+    EXPECT_EQ(reinterpret_cast<std::uintptr_t>(pe) % 16, 0u);
+    EXPECT_GE(pe, base);
+    EXPECT_LE(pe + eSize, base + bytes);
+    const std::vector<const void*> dead{w.wt, w.dw, w.socW, w.dzl, w.dzu, w.dl, w.lamSoc, w.socC};
+    for (const Range& r : ranges) {
+      const auto* pr = static_cast<const unsigned char*>(r.p);
+      const bool overlaps = !(pe + eSize <= pr || pr + r.size <= pe);
+      const bool isDead = std::find(dead.begin(), dead.end(), r.p) != dead.end();
+      if (!isDead) {
+        EXPECT_FALSE(overlaps) << "elimination scratch overlaps a live array, n = " << n;
+      }
+    }
+  }
+}
+
+// Aliasing the elimination scratch costs no bytes once n is moderate: the dead arrays
+// (23 scalars a knot) cover (n + 1) / 2 entries of 44 scalars.
+TEST(DubinsBlockSolver, EliminationScratchAddsNoWorkspaceFromN8) {
+  for (int n : {8, 16, 32, 37, 200, 1024}) {
+    const int threads = gto::dubinsBlockThreads(n);
+    gto::DubinsBlockWork<float> w;
+    const std::size_t bytes = gto::DubinsBlockWork<float>::layout(nullptr, n, threads, 64, nullptr);
+    std::vector<unsigned char> buf(bytes + 16);
+    unsigned char* base = buf.data() + (16 - reinterpret_cast<std::uintptr_t>(buf.data()) % 16) % 16;
+    gto::DubinsBlockWork<float>::layout(base, n, threads, 64, &w);
+    const auto* socCEnd = reinterpret_cast<const unsigned char*>(w.socC + n);
+    const auto* elimEnd = reinterpret_cast<const unsigned char*>(w.elim + gto::DubinsBlockWork<float>::elimCount(n));
+    EXPECT_LE(elimEnd, socCEnd) << "n = " << n;
   }
 }
 

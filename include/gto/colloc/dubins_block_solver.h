@@ -30,6 +30,9 @@
 /// the left neighbour has zero multiplier columns, and stays so through the reduction (a
 /// new coupling L_e P_o^-1 L_o inherits L_o's zero columns): only its 7 x 4 part is stored
 /// and multiplied, which halves the factorization's work and shrinks the workspace.
+/// Each eliminated block o also gets (P_o^-1)_SS (4 x 4, S its knot rows) and P_o^-1 Lc_o
+/// (7 x 4) once, in 8 solves spread over the threads, after which every update of its kept
+/// neighbours is a small product: 8 solves per eliminated block instead of 15 per kept one.
 ///
 /// Every loop over knots or intervals is an Exec phase; every scalar decision comes from an
 /// Exec reduction, so all threads take the same branches (block-uniform control flow).
@@ -128,6 +131,15 @@ struct DubinsHessParts {
   Vector<T, 4> hb1;     ///< d2/dw_{j+1} dh: border of block j+1
 };
 
+/// What the cyclic reduction keeps of an eliminated block o for its level's kept-block
+/// updates, so that those are small products instead of one or two 7 x 7 LU solves each:
+/// g = (P_o^-1)_SS, the knot rows and columns of the inverse, and b = P_o^-1 Lc_o.
+template <typename T>
+struct DubinsElimScratch {
+  Matrix<T, kDubinsCouplingCols, kDubinsCouplingCols> g;  ///< (P_o^-1)_SS
+  Matrix<T, kDubinsKktBlock, kDubinsCouplingCols> b;      ///< P_o^-1 times o's left coupling
+};
+
 /// The solver's block-shared workspace: arrays in one buffer (shared memory on the GPU).
 /// Knot arrays have n + 1 entries, interval arrays n, KKT arrays n + 1 (one per block).
 template <typename T>
@@ -163,6 +175,14 @@ struct DubinsBlockWork {
   Matrix<T, kDubinsKktBlock, 2>* r = nullptr;  ///< right-hand sides, solved in place
   T* partial = nullptr;  ///< reduction workspace, threads * kDubinsReduceWidth
   T* filter = nullptr;   ///< filter pairs (theta, phi), filterCap of them
+  /// (n + 1) / 2 entries (the odd blocks of the first level), used only inside factor().
+  /// They share their bytes with wt, dw, socW, dzl, dzu, dl, lamSoc and socC, which are
+  /// written after factor() (by solveStep, boundSteps, trial, the correction) before they
+  /// are read, so the reduction costs no shared memory of its own.
+  DubinsElimScratch<T>* elim = nullptr;
+
+  /// Entries of elim: the most blocks one level eliminates.
+  GTO_HD_INLINE static int elimCount(int n) { return (n + 1) / 2; }
 
   /// Lays the arrays out from base (null: only sizes) and returns the bytes they take.
   GTO_HD static std::size_t layout(void* base, int n, int threads, int filterCap, DubinsBlockWork* out) {
@@ -185,19 +205,26 @@ struct DubinsBlockWork {
     take(w.jac, j);
     take(w.hp, j);
     take(w.w, k);
-    take(w.wt, k);
-    take(w.dw, k);
-    take(w.socW, k);
     take(w.gw, k);
     take(w.zl, k);
     take(w.zu, k);
+    take(w.lam, j);
+    take(w.c, j);
+    // The arrays that are dead during factor(), then the elimination scratch over them.
+    off = (off + 15) / 16 * 16;
+    const std::size_t dead = off;
+    take(w.wt, k);
+    take(w.dw, k);
+    take(w.socW, k);
     take(w.dzl, k);
     take(w.dzu, k);
-    take(w.lam, j);
     take(w.dl, j);
     take(w.lamSoc, j);
-    take(w.c, j);
     take(w.socC, j);
+    const std::size_t deadEnd = off;
+    off = dead;
+    take(w.elim, std::size_t(elimCount(n)));
+    if (off < deadEnd) off = deadEnd;
     take(w.partial, std::size_t(threads) * kDubinsReduceWidth);
     take(w.filter, 2 * std::size_t(filterCap));
     if (out != nullptr) *out = w;
@@ -661,12 +688,12 @@ class DubinsBlockSolver {
     for (int i = 0; i < kB; ++i) v[i] = M(i, c);
     return P.solve(v);
   }
-  /// P^-1 times row c of a coupling M, transposed into the knot rows (zeros elsewhere).
-  GTO_HD_INLINE static BVec solveCouplingRow(const Lu<T, kB>& P, const Coupling& M, int c) {
-    BVec v = BVec::zero();
+  /// Column c of an eliminated block's b = P^-1 Lc, as a block vector.
+  GTO_HD_INLINE static BVec elimColumn(const DubinsElimScratch<T>& es, int c) {
+    BVec v;
     GTO_UNROLL
-    for (int i = 0; i < kC; ++i) v[kW + i] = M(c, i);
-    return P.solve(v);
+    for (int i = 0; i < kB; ++i) v[i] = es.b(i, c);
+    return v;
   }
   /// M times the knot rows of x: a block column from the left neighbour's knot variables.
   GTO_HD_INLINE static BVec couplingTimes(const Coupling& M, const BVec& x) {
@@ -704,30 +731,55 @@ class DubinsBlockSolver {
         return Vector<T, 1>(wk_.P[i].ok() ? T(1) : T(0));
       });
       if (!(okAll > T(0))) return false;
+      // Odd block m = (i / s - 1) / 2: item (m, column), the 4 columns of g, then of b.
+      ex_.forEach(nOdd * 2 * kC, [&](int it) {
+        const int m = it / (2 * kC), c = it % (2 * kC);
+        const Lu<T, kB>& P = wk_.P[s * (2 * m + 1)];
+        DubinsElimScratch<T>& es = wk_.elim[m];
+        if (c < kC) {
+          BVec v = BVec::zero();
+          v[kW + c] = T(1);
+          const BVec x = P.solve(v);
+          GTO_UNROLL
+          for (int r = 0; r < kC; ++r) es.g(r, c) = x[kW + r];
+        } else {
+          const BVec x = solveCouplingColumn(P, wk_.L[s * (2 * m + 1)], c - kC);
+          GTO_UNROLL
+          for (int r = 0; r < kB; ++r) es.b(r, c - kC) = x[r];
+        }
+      });
       // Kept blocks e = 0, 2s, 4s, ...: item (e, column), 7 columns of D_e, then the 4
-      // columns of the new coupling with e - 2s.
+      // columns of the new coupling with e - 2s. Their odd neighbours e -+ s have the
+      // scratch entries e / (2s) - 1 and e / (2s).
       constexpr int kItems = kB + kC;
       const int nKept = n / (2 * s) + 1;
       ex_.forEach(nKept * kItems, [&](int it) {
-        const int e = 2 * s * (it / kItems);
+        const int q = it / kItems, e = 2 * s * q;
         const int c = it % kItems;
         if (c < kB) {
           BVec y = BVec::zero();
-          if (e >= s) {  // left neighbour o = e - s: D_e -= L_e P_o^-1 L_e^T, L_e = [0 | U_o]
+          if (e >= s) {  // left neighbour o = e - s: D_e -= L_e P_o^-1 L_e^T = U_o g_o U_o^T col c
             const int o = e - s;
-            y = y + couplingTimes(wk_.U[o], solveCouplingRow(wk_.P[o], wk_.U[o], c));
+            const Matrix<T, kC, kC>& g = wk_.elim[q - 1].g;
+            BVec t = BVec::zero();
+            GTO_UNROLL
+            for (int a = 0; a < kC; ++a) {
+              GTO_UNROLL
+              for (int b = 0; b < kC; ++b) t[kW + a] += g(a, b) * wk_.U[o](c, b);
+            }
+            y = y + couplingTimes(wk_.U[o], t);
           }
-          if (e + s <= n && c >= kW) {  // right neighbour o = e + s: D_e -= L_o^T P_o^-1 L_o
+          if (e + s <= n && c >= kW) {  // right neighbour o = e + s: D_e -= L_o^T P_o^-1 L_o = L_o^T b_o
             const int o = e + s;
-            y = y + couplingTransposeTimes(wk_.L[o], solveCouplingColumn(wk_.P[o], wk_.L[o], c - kW));
+            y = y + couplingTransposeTimes(wk_.L[o], elimColumn(wk_.elim[q], c - kW));
           }
           Block& D = wk_.P[e].storage();
           GTO_UNROLL
           for (int i = 0; i < kB; ++i) D(i, c) -= y[i];
         } else if (e >= 2 * s) {
-          // The new coupling with e - 2s: -L_e P_o^-1 L_o with o = e - s.
+          // The new coupling with e - 2s: -L_e P_o^-1 L_o = -U_o (b_o)_S with o = e - s.
           const int o = e - s, cc = c - kB;
-          const BVec y = couplingTimes(wk_.U[o], solveCouplingColumn(wk_.P[o], wk_.L[o], cc));
+          const BVec y = couplingTimes(wk_.U[o], elimColumn(wk_.elim[q - 1], cc));
           Coupling& L = wk_.L[e];
           GTO_UNROLL
           for (int i = 0; i < kB; ++i) L(i, cc) = -y[i];
