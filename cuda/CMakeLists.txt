@@ -1,7 +1,7 @@
 # CUDA code: the ordered 3x3 matrix-product reduction (bench_matreduce) and the Dubins
 # solver kernel with its backend. Only sources in this folder include CUDA runtime headers;
 # matreduce.h and cuda_backend.h are plain C++.
-add_library(gputrajopt_cuda STATIC matreduce.cu dubins_kernel.cu cuda_backend.cpp)
+add_library(gputrajopt_cuda STATIC matreduce.cu dubins_kernel.cu cuda_backend.cpp clearance_kernel.cu cuda_clearance.cpp)
 add_library(gputrajopt::cuda ALIAS gputrajopt_cuda)
 set_target_properties(gputrajopt_cuda PROPERTIES EXPORT_NAME cuda)  # gputrajopt::cuda when installed too
 # Users write #include "cuda/matreduce.h", in the tree and after install alike.
@@ -18,6 +18,8 @@ target_link_libraries(gputrajopt_cuda
 # hundred took another path).
 # -lineinfo: source-level profiles (Nsight Compute) without changing the code generated.
 set_source_files_properties(dubins_kernel.cu PROPERTIES COMPILE_OPTIONS "-fmad=false;-lineinfo")
+# The clearance kernel likewise: its bounds equal the host check's bit for bit.
+set_source_files_properties(clearance_kernel.cu PROPERTIES COMPILE_OPTIONS "-fmad=false;-lineinfo")
 # Tools that link the library can offer the "cuda" backend.
 target_compile_definitions(gputrajopt_cuda INTERFACE GTO_HAVE_CUDA_BACKEND=1)
 # Eigen::Matrix3f in device code (the Eigen reduction variant) needs relaxed constexpr; #20012
@@ -28,4 +30,4 @@ install(TARGETS gputrajopt_cuda EXPORT gputrajoptTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(FILES matreduce.h cuda_backend.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/gputrajopt/cuda)
+install(FILES matreduce.h cuda_backend.h cuda_clearance.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/gputrajopt/cuda)

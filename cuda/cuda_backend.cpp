@@ -18,53 +18,17 @@
 
 #include "cuda/cuda_check.h"
 #include "cuda/dubins_kernel.h"
+#include "cuda/grow_buffer.h"
 #include "gto/colloc/dubins_edge.h"
 
 namespace gto {
 
 namespace {
 
+using cuda::DeviceBuffer;
+using cuda::PinnedBuffer;
+
 std::size_t alignUp(std::size_t v) { return (v + 255) / 256 * 256; }
-
-/// Memory that only grows, freed with its owner: device memory (pinned = false) or
-/// page-locked host memory for asynchronous copies (pinned = true).
-template <bool kPinned>
-class GrowBuffer {
- public:
-  GrowBuffer() = default;
-  GrowBuffer(const GrowBuffer&) = delete;
-  GrowBuffer& operator=(const GrowBuffer&) = delete;
-  ~GrowBuffer() {
-    if (p_ == nullptr) return;
-    if (kPinned)
-      GTO_CUDA_CHECK_NOTHROW(cudaFreeHost(p_));
-    else
-      GTO_CUDA_CHECK_NOTHROW(cudaFree(p_));
-  }
-  void reserve(std::size_t bytes) {
-    if (bytes <= bytes_) return;
-    if (p_ != nullptr) {
-      if (kPinned)
-        GTO_CUDA_CHECK(cudaFreeHost(p_));
-      else
-        GTO_CUDA_CHECK(cudaFree(p_));
-    }
-    p_ = nullptr;
-    bytes_ = 0;
-    if (kPinned)
-      GTO_CUDA_CHECK(cudaMallocHost(&p_, bytes));
-    else
-      GTO_CUDA_CHECK(cudaMalloc(&p_, bytes));
-    bytes_ = bytes;
-  }
-  unsigned char* data() const { return static_cast<unsigned char*>(p_); }
-
- private:
-  void* p_ = nullptr;
-  std::size_t bytes_ = 0;
-};
-using DeviceBuffer = GrowBuffer<false>;
-using PinnedBuffer = GrowBuffer<true>;
 
 /// One pipeline stage: a stream, its buffers and the chunk in flight on it.
 struct Slot {

@@ -3,7 +3,7 @@ add_library(gputrajopt version.cpp dubins_edge.cpp cpu_backends.cpp)
 # The environment layer (include/gto/env): forests, scenario files, dense clearance checks.
 # nlohmann_json is header-only and used only in scenario.cpp: nothing for the package config.
 find_package(nlohmann_json 3 REQUIRED)
-target_sources(gputrajopt PRIVATE env/forest.cpp env/scenario.cpp env/clearance.cpp)
+target_sources(gputrajopt PRIVATE env/forest.cpp env/scenario.cpp env/clearance.cpp env/clearance_batch.cpp)
 target_link_libraries(gputrajopt PRIVATE $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
 add_library(gputrajopt::gputrajopt ALIAS gputrajopt)
 target_include_directories(gputrajopt PUBLIC

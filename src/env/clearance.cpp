@@ -18,7 +18,9 @@ std::string num(double v) {
   return buf;
 }
 
-void checkTrajectory(const Trajectory& tr, double margin, double maxStep) {
+}  // namespace
+
+void checkClearanceInput(const Trajectory& tr, double margin, double maxStep) {
   const std::string where = "trajectoryClearance: ";
   if (tr.states.empty()) throw std::invalid_argument(where + "the trajectory is empty");
   if (tr.times.size() != tr.states.size())
@@ -40,11 +42,9 @@ void checkTrajectory(const Trajectory& tr, double margin, double maxStep) {
     throw std::invalid_argument(where + "maxStep " + num(maxStep) + " must be >= 0 and finite (0: default)");
 }
 
-}  // namespace
-
 ClearanceReport trajectoryClearance(const Forest2D& forest, const Trajectory& trajectory, double margin,
                                     double maxStep) {
-  checkTrajectory(trajectory, margin, maxStep);
+  checkClearanceInput(trajectory, margin, maxStep);
   const double step = maxStep > 0 ? maxStep : kDefaultClearanceStep;
   const auto clear = [&forest](double x, double y) { return forest.clearance(x, y); };
   const auto& st = trajectory.states;

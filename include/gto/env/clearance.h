@@ -174,6 +174,10 @@ struct ClearanceReport {
 /// Default largest distance bound between samples [m] when maxStep = 0: slack <= 1 cm.
 constexpr double kDefaultClearanceStep = 0.02;
 
+/// Throws the std::invalid_argument trajectoryClearance throws for these arguments (see
+/// there); returns if they are acceptable. The batch checkers validate with it.
+void checkClearanceInput(const Trajectory& trajectory, double margin, double maxStep);
+
 /// Certified lower bound on the clearance of the trajectory's position spline (Hermite, as
 /// Trajectory::stateAt) in the forest, sampled so that L delta <= maxStep (0: the default).
 /// Throws std::invalid_argument for an empty trajectory, times that are not increasing or

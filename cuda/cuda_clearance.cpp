@@ -1,0 +1,140 @@
+// CudaClearance: packing on the host, the kernel of clearance_kernel.cu, reports back.
+#include "cuda/cuda_clearance.h"
+
+#include <cuda_runtime_api.h>
+
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+#include "cuda/clearance_kernel.h"
+#include "cuda/cuda_check.h"
+#include "cuda/grow_buffer.h"
+
+namespace gto {
+
+struct CudaClearance::Impl {
+  int device = 0;
+  cudaStream_t stream = nullptr;
+  cudaEvent_t begin = nullptr, end = nullptr;
+  int trees = 0;
+  cuda::DeviceBuffer dForest;  // bounds, tx, ty, tr
+  cuda::DeviceBuffer dIntervals, dFirst, dOut;
+  cuda::PinnedBuffer hIntervals, hFirst, hOut;
+  env::FlatForest view;  // into dForest
+  const env::Forest2D* forest = nullptr;  // the host's copy, for single poses
+
+  ~Impl() {
+    if (begin != nullptr) GTO_CUDA_CHECK_NOTHROW(cudaEventDestroy(begin));
+    if (end != nullptr) GTO_CUDA_CHECK_NOTHROW(cudaEventDestroy(end));
+    if (stream != nullptr) GTO_CUDA_CHECK_NOTHROW(cudaStreamDestroy(stream));
+  }
+};
+
+CudaClearance::CudaClearance(const env::Forest2D& forest, int device) : impl_(std::make_unique<Impl>()) {
+  if (device < 0 || device >= CudaBackend::deviceCount())
+    throw CudaUnavailable("CUDA clearance: device " + std::to_string(device) + " requested, " +
+                          std::to_string(CudaBackend::deviceCount()) + " usable");
+  Impl& m = *impl_;
+  m.device = device;
+  m.forest = &forest;
+  GTO_CUDA_CHECK(cudaSetDevice(device));
+  GTO_CUDA_CHECK(cudaStreamCreateWithFlags(&m.stream, cudaStreamNonBlocking));
+  GTO_CUDA_CHECK(cudaEventCreate(&m.begin));
+  GTO_CUDA_CHECK(cudaEventCreate(&m.end));
+  const env::FlatForestData flat = env::flatten(forest);
+  m.trees = static_cast<int>(flat.tx.size());
+  const std::size_t t = flat.tx.size();
+  std::vector<double> packed;
+  packed.reserve(4 + 3 * t);
+  packed.insert(packed.end(), flat.bounds.begin(), flat.bounds.end());
+  packed.insert(packed.end(), flat.tx.begin(), flat.tx.end());
+  packed.insert(packed.end(), flat.ty.begin(), flat.ty.end());
+  packed.insert(packed.end(), flat.tr.begin(), flat.tr.end());
+  m.dForest.reserve(packed.size() * sizeof(double));
+  GTO_CUDA_CHECK(cudaMemcpy(m.dForest.data(), packed.data(), packed.size() * sizeof(double), cudaMemcpyHostToDevice));
+  const double* d = reinterpret_cast<const double*>(m.dForest.data());
+  m.view.bounds = d;
+  m.view.tx = d + 4;
+  m.view.ty = d + 4 + t;
+  m.view.tr = d + 4 + 2 * t;
+  m.view.count = m.trees;
+}
+
+CudaClearance::~CudaClearance() = default;
+
+std::vector<env::BatchClearanceResult> CudaClearance::check(Span<const Trajectory* const> trajectories,
+                                                            double margin, double maxStep) {
+  if (!(margin >= 0) || !std::isfinite(margin))
+    throw std::invalid_argument("BatchClearance: margin must be >= 0 and finite");
+  if (!(maxStep >= 0) || !std::isfinite(maxStep))
+    throw std::invalid_argument("BatchClearance: maxStep must be >= 0 and finite (0: default)");
+  const double step = maxStep > 0 ? maxStep : env::kDefaultClearanceStep;
+  const std::lock_guard<std::mutex> turn(mutex_);
+  Impl& m = *impl_;
+  const std::size_t n = trajectories.size();
+  std::vector<env::BatchClearanceResult> out(n);
+  // Pack on the host: validation and Bezier points with std::cos/std::sin, as the host check.
+  std::vector<env::PackedInterval> iv;
+  std::vector<int> first{0};
+  std::vector<std::size_t> which;  // out index of each GPU trajectory
+  for (std::size_t i = 0; i < n; ++i) {
+    const Trajectory* tr = trajectories[i];
+    if (tr == nullptr) {
+      out[i].error = "BatchClearance: null trajectory";
+      continue;
+    }
+    try {
+      if (tr->states.size() == 1) {  // a single pose: exact, on the host as trajectoryClearance does
+        out[i].report = env::trajectoryClearance(*m.forest, *tr, margin, maxStep);
+        continue;
+      }
+      env::packIntervals(*tr, &iv);
+    } catch (const std::invalid_argument& e) {
+      out[i].error = e.what();
+      continue;
+    }
+    if (iv.size() > std::size_t(std::numeric_limits<int>::max()))
+      throw std::length_error("CudaClearance: more than 2^31 intervals in one call");
+    first.push_back(static_cast<int>(iv.size()));
+    which.push_back(i);
+  }
+  lastGpuMs_ = 0;
+  const int count = static_cast<int>(which.size());
+  if (count == 0) return out;
+  GTO_CUDA_CHECK(cudaSetDevice(m.device));
+  const std::size_t ivBytes = iv.size() * sizeof(env::PackedInterval);
+  const std::size_t firstBytes = first.size() * sizeof(int);
+  const std::size_t outBytes = std::size_t(count) * env::kClearanceReduceWidth * sizeof(double);
+  m.hIntervals.reserve(ivBytes);
+  m.hFirst.reserve(firstBytes);
+  m.hOut.reserve(outBytes);
+  m.dIntervals.reserve(ivBytes);
+  m.dFirst.reserve(firstBytes);
+  m.dOut.reserve(outBytes);
+  std::memcpy(m.hIntervals.data(), iv.data(), ivBytes);
+  std::memcpy(m.hFirst.data(), first.data(), firstBytes);
+  GTO_CUDA_CHECK(cudaEventRecord(m.begin, m.stream));
+  GTO_CUDA_CHECK(cudaMemcpyAsync(m.dIntervals.data(), m.hIntervals.data(), ivBytes, cudaMemcpyHostToDevice, m.stream));
+  GTO_CUDA_CHECK(cudaMemcpyAsync(m.dFirst.data(), m.hFirst.data(), firstBytes, cudaMemcpyHostToDevice, m.stream));
+  cuda::launchClearanceKernel(reinterpret_cast<const env::PackedInterval*>(m.dIntervals.data()),
+                              reinterpret_cast<const int*>(m.dFirst.data()), count, m.view, step,
+                              reinterpret_cast<double*>(m.dOut.data()), m.stream);
+  GTO_CUDA_CHECK(cudaMemcpyAsync(m.hOut.data(), m.dOut.data(), outBytes, cudaMemcpyDeviceToHost, m.stream));
+  GTO_CUDA_CHECK(cudaEventRecord(m.end, m.stream));
+  GTO_CUDA_CHECK(cudaEventSynchronize(m.end));
+  float ms = 0;
+  GTO_CUDA_CHECK(cudaEventElapsedTime(&ms, m.begin, m.end));
+  lastGpuMs_ = ms;
+  const double* r = reinterpret_cast<const double*>(m.hOut.data());
+  for (int p = 0; p < count; ++p) {
+    Vector<double, env::kClearanceReduceWidth> v;
+    for (int c = 0; c < env::kClearanceReduceWidth; ++c) v[c] = r[std::size_t(p) * env::kClearanceReduceWidth + c];
+    out[which[p]].report = env::clearanceReportOf(v, margin);
+  }
+  return out;
+}
+
+}  // namespace gto

@@ -1,0 +1,52 @@
+/// @file
+/// GrowBuffer: device or pinned host memory that only grows, for buffers kept between calls.
+/// Internal to cuda/ (pulls in the CUDA runtime API through cuda_check.h).
+#pragma once
+
+#include <cstddef>
+
+#include "cuda/cuda_check.h"
+
+namespace gto::cuda {
+
+/// Memory that only grows, freed with its owner: device memory (pinned = false) or
+/// page-locked host memory for asynchronous copies (pinned = true).
+template <bool kPinned>
+class GrowBuffer {
+ public:
+  GrowBuffer() = default;
+  GrowBuffer(const GrowBuffer&) = delete;
+  GrowBuffer& operator=(const GrowBuffer&) = delete;
+  ~GrowBuffer() {
+    if (p_ == nullptr) return;
+    if (kPinned)
+      GTO_CUDA_CHECK_NOTHROW(cudaFreeHost(p_));
+    else
+      GTO_CUDA_CHECK_NOTHROW(cudaFree(p_));
+  }
+  void reserve(std::size_t bytes) {
+    if (bytes <= bytes_) return;
+    if (p_ != nullptr) {
+      if (kPinned)
+        GTO_CUDA_CHECK(cudaFreeHost(p_));
+      else
+        GTO_CUDA_CHECK(cudaFree(p_));
+    }
+    p_ = nullptr;
+    bytes_ = 0;
+    if (kPinned)
+      GTO_CUDA_CHECK(cudaMallocHost(&p_, bytes));
+    else
+      GTO_CUDA_CHECK(cudaMalloc(&p_, bytes));
+    bytes_ = bytes;
+  }
+  unsigned char* data() const { return static_cast<unsigned char*>(p_); }
+
+ private:
+  void* p_ = nullptr;
+  std::size_t bytes_ = 0;
+};
+using DeviceBuffer = GrowBuffer<false>;
+using PinnedBuffer = GrowBuffer<true>;
+
+}  // namespace gto::cuda

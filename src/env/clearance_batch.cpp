@@ -1,0 +1,109 @@
+// The host's batch checker, and the packing the block check (CPU runner or GPU) starts from.
+#include "gto/env/clearance_batch.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <stdexcept>
+#include <thread>
+
+namespace gto::env {
+
+FlatForestData flatten(const Forest2D& forest) {
+  FlatForestData d;
+  const Rect& b = forest.bounds();
+  d.bounds = {b.xmin, b.ymin, b.xmax, b.ymax};
+  for (const Tree& t : forest.trees()) {
+    d.tx.push_back(t.x);
+    d.ty.push_back(t.y);
+    d.tr.push_back(t.radius);
+  }
+  return d;
+}
+
+void packIntervals(const Trajectory& trajectory, std::vector<PackedInterval>* out) {
+  checkClearanceInput(trajectory, 0.0, 0.0);
+  const auto& st = trajectory.states;
+  for (std::size_t i = 0; i + 1 < st.size(); ++i) {
+    PackedInterval p;
+    p.t0 = trajectory.times[i];
+    p.h = trajectory.times[i + 1] - trajectory.times[i];
+    const auto &a = st[i], &c = st[i + 1];
+    hermiteBezierCS(a[0], a[1], std::cos(a[2]), std::sin(a[2]), c[0], c[1], std::cos(c[2]), std::sin(c[2]),
+                    p.h * trajectory.speed, p.bx, p.by);
+    out->push_back(p);
+  }
+}
+
+ClearanceReport clearanceReportOf(const Vector<double, kClearanceReduceWidth>& fold, double margin) {
+  ClearanceReport r;
+  r.minClearance = fold[0];
+  r.timeOfMin = fold[2];
+  r.slack = fold[3];
+  r.samples = static_cast<std::int64_t>(fold[4]);
+  r.collisionFree = r.minClearance >= margin;
+  return r;
+}
+
+namespace {
+
+void checkArgs(double margin, double maxStep) {
+  if (!(margin >= 0) || !std::isfinite(margin))
+    throw std::invalid_argument("BatchClearance: margin must be >= 0 and finite");
+  if (!(maxStep >= 0) || !std::isfinite(maxStep))
+    throw std::invalid_argument("BatchClearance: maxStep must be >= 0 and finite (0: default)");
+}
+
+class CpuClearance final : public BatchClearance {
+ public:
+  CpuClearance(const Forest2D& forest, unsigned threads)
+      : forest_(forest), threads_(threads == 0 ? std::max(1u, std::thread::hardware_concurrency()) : threads) {}
+
+  const char* name() const override { return threads_ > 1 ? "parallel" : "serial"; }
+
+  std::vector<BatchClearanceResult> check(Span<const Trajectory* const> trajectories, double margin,
+                                          double maxStep) override {
+    checkArgs(margin, maxStep);
+    const std::size_t n = trajectories.size();
+    std::vector<BatchClearanceResult> out(n);
+    auto one = [&](std::size_t i) {
+      if (trajectories[i] == nullptr) {
+        out[i].error = "BatchClearance: null trajectory";
+        return;
+      }
+      try {
+        out[i].report = trajectoryClearance(forest_, *trajectories[i], margin, maxStep);
+      } catch (const std::invalid_argument& e) {
+        out[i].error = e.what();
+      }
+    };
+    // Threads only pay for a few dozen trajectories each (a check is ~10-100 us).
+    const std::size_t useful = std::min<std::size_t>(threads_, n / 16 + 1);
+    if (useful <= 1) {
+      for (std::size_t i = 0; i < n; ++i) one(i);
+      return out;
+    }
+    std::atomic<std::size_t> next{0};
+    auto work = [&] {
+      for (std::size_t i = next.fetch_add(1); i < n; i = next.fetch_add(1)) one(i);
+    };
+    std::vector<std::thread> pool;
+    pool.reserve(useful - 1);
+    for (std::size_t t = 1; t < useful; ++t) pool.emplace_back(work);
+    work();
+    for (std::thread& th : pool) th.join();
+    return out;
+  }
+
+ private:
+  const Forest2D& forest_;
+  unsigned threads_;
+};
+
+}  // namespace
+
+std::unique_ptr<BatchClearance> makeCpuClearance(const Forest2D& forest, unsigned threads) {
+  return std::make_unique<CpuClearance>(forest, threads);
+}
+
+}  // namespace gto::env

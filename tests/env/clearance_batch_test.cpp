@@ -1,0 +1,201 @@
+// Batch clearance checks against env::trajectoryClearance, bit for bit: the block check on the
+// CPU block runner (forward and reversed thread order, more intervals than threads), the
+// host's serial and threaded checkers, and the GPU checker (skips without a GPU). Bad
+// trajectories inside a batch get their error and leave the others alone.
+#include "gto/env/clearance_batch.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "gto/colloc/backend.h"
+#include "gto/colloc/block_exec.h"
+#ifdef GTO_HAVE_CUDA_BACKEND
+#include "cuda/cuda_clearance.h"
+#endif
+
+namespace {
+
+using gto::Trajectory;
+using gto::env::BatchClearanceResult;
+using gto::env::ClearanceReport;
+using gto::env::Forest2D;
+
+Forest2D testForest() {
+  gto::env::ForestParams fp;
+  fp.seed = 21;
+  fp.trees = 150;
+  return gto::env::generateForest(fp);
+}
+
+/// Solver trajectories of seeded pairs (N = 16 and 45: more intervals than a warp), which
+/// cross trees and clear them, plus random wiggly splines with uneven times.
+std::vector<Trajectory> testTrajectories() {
+  std::vector<Trajectory> out;
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> pos(2.0, 98.0), ang(-M_PI, M_PI), u01(0.0, 1.0);
+  const std::vector<gto::DubinsCar> cars = {{1.0, 5.0}};
+  for (int n : {16, 45}) {
+    std::vector<gto::EdgeQuery> qs(20);
+    std::uniform_real_distribution<double> near(-12.0, 12.0);
+    for (std::size_t k = 0; k < qs.size(); ++k) {
+      auto& q = qs[k];
+      q.start = {pos(rng), pos(rng), ang(rng)};
+      if (k % 2 == 0) {  // long edges cross trees; short ones often clear them
+        q.goal = {pos(rng), pos(rng), ang(rng)};
+      } else {
+        q.goal = {std::min(98.0, std::max(2.0, q.start[0] + near(rng))),
+                  std::min(98.0, std::max(2.0, q.start[1] + near(rng))), ang(rng)};
+      }
+    }
+    gto::SolveOptions opt;
+    opt.intervals = n;
+    opt.starts = 0;
+    opt.dubinsWarmStart = true;
+    for (auto& r : gto::CpuSerialBackend().solve(qs, cars, opt))
+      if (r.trajectory.states.size() >= 2) out.push_back(std::move(r.trajectory));
+  }
+  for (int k = 0; k < 20; ++k) {
+    Trajectory t;
+    const int knots = 2 + static_cast<int>(u01(rng) * 70);
+    double time = 0;
+    for (int i = 0; i < knots; ++i) {
+      t.states.push_back({pos(rng), pos(rng), 10 * ang(rng)});  // headings beyond +-pi too
+      t.controls.push_back(0);
+      t.times.push_back(time);
+      time += 0.05 + 3 * u01(rng);
+    }
+    t.speed = 0.5 + u01(rng);
+    out.push_back(std::move(t));
+  }
+  return out;
+}
+
+void expectSame(const ClearanceReport& got, const ClearanceReport& want, const std::string& what) {
+  EXPECT_EQ(got.minClearance, want.minClearance) << what;
+  EXPECT_EQ(got.timeOfMin, want.timeOfMin) << what;
+  EXPECT_EQ(got.collisionFree, want.collisionFree) << what;
+  EXPECT_EQ(got.samples, want.samples) << what;
+  EXPECT_EQ(got.slack, want.slack) << what;
+}
+
+TEST(BatchClearance, BlockCheckOnTheCpuRunnerIsTheHostCheckBitForBit) {
+  const Forest2D f = testForest();
+  const gto::env::FlatForestData flat = gto::env::flatten(f);
+  const std::vector<Trajectory> trs = testTrajectories();
+  int collisions = 0, free = 0;
+  for (double step : {0.0, 0.3}) {
+    for (std::size_t i = 0; i < trs.size(); ++i) {
+      const ClearanceReport want = gto::env::trajectoryClearance(f, trs[i], 0.0, step);
+      (want.collisionFree ? free : collisions) += 1;
+      std::vector<gto::env::PackedInterval> iv;
+      gto::env::packIntervals(trs[i], &iv);
+      ASSERT_EQ(iv.size(), trs[i].states.size() - 1);
+      for (bool reversed : {false, true}) {
+        const gto::CpuBlockExec ex(32, reversed);
+        std::vector<double> partial(32 * gto::env::kClearanceReduceWidth);
+        const auto fold = gto::env::blockTrajectoryClearance(ex, iv.data(), static_cast<int>(iv.size()),
+                                                             flat.view(), step > 0 ? step : gto::env::kDefaultClearanceStep,
+                                                             partial.data());
+        expectSame(gto::env::clearanceReportOf(fold, 0.0), want,
+                   "trajectory " + std::to_string(i) + (reversed ? " reversed" : "") + " step " + std::to_string(step));
+      }
+    }
+  }
+  EXPECT_GT(collisions, 5);
+  EXPECT_GT(free, 5);
+}
+
+/// Checks a batch with bad entries: each bad one has an error naming the problem, the good
+/// ones equal the host check.
+void expectBatch(gto::env::BatchClearance& checker, const Forest2D& f, const char* what) {
+  std::vector<Trajectory> trs = testTrajectories();
+  Trajectory nanKnot = trs[3];
+  nanKnot.states[2][1] = std::numeric_limits<double>::quiet_NaN();
+  Trajectory badTimes = trs[4];
+  badTimes.times[3] = badTimes.times[2];
+  Trajectory single;
+  single.states = {{30, 40, 1}};
+  single.times = {0};
+  single.controls = {0};
+  std::vector<const Trajectory*> ptrs;
+  for (const Trajectory& t : trs) ptrs.push_back(&t);
+  const std::size_t good = ptrs.size();
+  ptrs.insert(ptrs.begin() + 5, &nanKnot);
+  ptrs.insert(ptrs.begin() + 9, nullptr);
+  ptrs.insert(ptrs.begin() + 12, &badTimes);
+  ptrs.push_back(&single);
+  for (double margin : {0.0, 0.5}) {
+    const std::vector<BatchClearanceResult> got = checker.check(ptrs, margin, 0.0);
+    ASSERT_EQ(got.size(), ptrs.size());
+    std::size_t checked = 0;
+    for (std::size_t i = 0; i < ptrs.size(); ++i) {
+      const std::string w = std::string(what) + " entry " + std::to_string(i);
+      if (ptrs[i] == nullptr) {
+        EXPECT_NE(got[i].error.find("null"), std::string::npos) << w;
+      } else if (ptrs[i] == &nanKnot) {
+        EXPECT_NE(got[i].error.find("knot 2 is not finite"), std::string::npos) << w << ": " << got[i].error;
+      } else if (ptrs[i] == &badTimes) {
+        EXPECT_NE(got[i].error.find("times must increase"), std::string::npos) << w << ": " << got[i].error;
+      } else {
+        EXPECT_TRUE(got[i].error.empty()) << w << ": " << got[i].error;
+        expectSame(got[i].report, gto::env::trajectoryClearance(f, *ptrs[i], margin), w);
+        ++checked;
+      }
+    }
+    EXPECT_EQ(checked, good + 1);
+  }
+  EXPECT_THROW(checker.check(ptrs, -1.0, 0.0), std::invalid_argument);
+  EXPECT_THROW(checker.check(ptrs, 0.0, std::numeric_limits<double>::quiet_NaN()), std::invalid_argument);
+  EXPECT_TRUE(checker.check({}, 0.0, 0.0).empty());
+}
+
+TEST(BatchClearance, CpuCheckersSerialAndThreadedWithBadEntries) {
+  const Forest2D f = testForest();
+  auto serial = gto::env::makeCpuClearance(f, 1);
+  auto threaded = gto::env::makeCpuClearance(f, 4);
+  EXPECT_STREQ(serial->name(), "serial");
+  EXPECT_STREQ(threaded->name(), "parallel");
+  expectBatch(*serial, f, "serial");
+  expectBatch(*threaded, f, "parallel");
+}
+
+#ifdef GTO_HAVE_CUDA_BACKEND
+TEST(BatchClearance, CudaCheckerIsTheHostCheckBitForBit) {
+  if (gto::CudaBackend::deviceCount() == 0) GTEST_SKIP() << "no CUDA device";
+  const Forest2D f = testForest();
+  gto::CudaClearance gpu(f);
+  EXPECT_STREQ(gpu.name(), "cuda");
+  expectBatch(gpu, f, "cuda");
+  EXPECT_GT(gpu.lastGpuMs(), 0.0);
+  // A larger batch (buffers grow), twice: the same bits both times.
+  const std::vector<Trajectory> trs = testTrajectories();
+  std::vector<const Trajectory*> ptrs;
+  for (int r = 0; r < 50; ++r)
+    for (const Trajectory& t : trs) ptrs.push_back(&t);
+  const auto a = gpu.check(ptrs, 0.2, 0.0);
+  const auto b = gpu.check(ptrs, 0.2, 0.0);
+  for (std::size_t i = 0; i < ptrs.size(); ++i) {
+    expectSame(a[i].report, b[i].report, "repeat " + std::to_string(i));
+    if (i < trs.size()) expectSame(a[i].report, gto::env::trajectoryClearance(f, *ptrs[i], 0.2), "large " + std::to_string(i));
+  }
+}
+
+TEST(BatchClearance, CudaCheckerWithoutGpuSaysSo) {
+  if (gto::CudaBackend::deviceCount() > 0) GTEST_SKIP() << "a CUDA device is present";
+  const Forest2D f = testForest();
+  try {
+    gto::CudaClearance gpu(f);
+    FAIL() << "constructed without a GPU";
+  } catch (const gto::CudaUnavailable& e) {
+    EXPECT_NE(std::string(e.what()).find("CUDA clearance"), std::string::npos) << e.what();
+  }
+}
+#endif
+
+}  // namespace
