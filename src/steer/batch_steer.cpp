@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <limits>
 #include <stdexcept>
@@ -16,6 +17,7 @@
 #include "gto/env/clearance.h"
 #ifdef GTO_HAVE_CUDA_BACKEND
 #include "cuda/cuda_backend.h"
+#include "cuda/cuda_clearance.h"
 #endif
 
 namespace gto::steer {
@@ -127,6 +129,13 @@ BatchSteer::BatchSteer(BatchSteerConfig config) : config_(std::move(config)) {
   defectTol_ = config_.defectTol > 0 ? config_.defectTol : 10.0 * std::max(1.0, config_.car.rho) * tol;
   boundTol_ = config_.boundTol > 0 ? config_.boundTol : 10.0 * config_.car.speed / config_.car.rho * tol;
   backend_ = makeBackend(config_.backend, config_.threads, &note_);
+  if (config_.forest != nullptr) {
+    const std::string b = backend_->name();
+#ifdef GTO_HAVE_CUDA_BACKEND
+    if (b == "cuda") clearance_ = std::make_unique<CudaClearance>(*config_.forest);
+#endif
+    if (!clearance_) clearance_ = env::makeCpuClearance(*config_.forest, b == "serial" ? 1u : config_.threads);
+  }
 }
 
 BatchSteer::~BatchSteer() = default;
@@ -151,7 +160,18 @@ BatchSteer::Key BatchSteer::keyOf(const PosePair& p) {
   return k;
 }
 
+/// Worth a clearance check: converged with a spline (the others are never certified).
+static bool needsCheck(const EdgeResult& r) { return r.status == EdgeStatus::kConverged && r.trajectory.states.size() >= 2; }
+
 Certificate BatchSteer::certify(const EdgeResult& r) const {
+  if (!clearance_ || !needsCheck(r)) return certifyChecked(r, nullptr);
+  const Trajectory* t = &r.trajectory;
+  const std::vector<env::BatchClearanceResult> check =
+      clearance_->check(Span<const Trajectory* const>(&t, 1), config_.margin, config_.denseStep);
+  return certifyChecked(r, &check.front());
+}
+
+Certificate BatchSteer::certifyChecked(const EdgeResult& r, const env::BatchClearanceResult* check) const {
   Certificate c;
   const bool haveTrajectory = r.trajectory.states.size() >= 2;
   c.converged = r.status == EdgeStatus::kConverged;
@@ -166,17 +186,13 @@ Certificate BatchSteer::certify(const EdgeResult& r) const {
   } else if (config_.forest == nullptr) {
     c.collisionFree = true;
     c.minClearance = std::numeric_limits<double>::infinity();
+  } else if (check == nullptr || !check->error.empty()) {
+    // A trajectory the check rejects (non-finite knots) is not certifiable.
+    c.collisionFree = false;
+    c.minClearance = nan;
   } else {
-    try {
-      const env::ClearanceReport rep =
-          env::trajectoryClearance(*config_.forest, r.trajectory, config_.margin, config_.denseStep);
-      c.collisionFree = rep.collisionFree;
-      c.minClearance = rep.minClearance;
-    } catch (const std::invalid_argument&) {
-      // A trajectory the check rejects (non-finite knots) is not certifiable.
-      c.collisionFree = false;
-      c.minClearance = nan;
-    }
+    c.collisionFree = check->report.collisionFree;
+    c.minClearance = check->report.minClearance;
   }
   c.certified = c.converged && c.boundsMet && c.collisionFree;
   return c;
@@ -251,10 +267,23 @@ std::vector<SteerEdge> BatchSteer::steer(Span<const PosePair> pairs) {
                                std::to_string(results.size()) + " results for " + std::to_string(queries.size()) +
                                " edges");
     const Clock::time_point t1 = Clock::now();
+    // One batch of clearance checks on the backend's checker for every edge worth one.
+    std::vector<const Trajectory*> toCheck;
+    std::vector<std::size_t> checkOf(queries.size(), SIZE_MAX);
+    if (clearance_) {
+      for (std::size_t j = 0; j < queries.size(); ++j) {
+        if (!needsCheck(results[j])) continue;
+        checkOf[j] = toCheck.size();
+        toCheck.push_back(&results[j].trajectory);
+      }
+    }
+    const std::vector<env::BatchClearanceResult> checks =
+        toCheck.empty() ? std::vector<env::BatchClearanceResult>{}
+                        : clearance_->check(toCheck, config_.margin, config_.denseStep);
     for (std::size_t j = 0; j < queries.size(); ++j) {
       SteerEdge& e = out[queryOf[j]];
+      e.cert = certifyChecked(results[j], checkOf[j] == SIZE_MAX ? nullptr : &checks[checkOf[j]]);
       e.result = std::move(results[j]);
-      e.cert = certify(e.result);
     }
     checkSeconds = secondsSince(t1);
   }

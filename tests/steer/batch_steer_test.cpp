@@ -19,6 +19,7 @@
 #ifdef GTO_HAVE_CUDA_BACKEND
 #include "cuda/cuda_backend.h"
 #endif
+#include "gto/env/clearance.h"
 
 namespace {
 
@@ -119,6 +120,67 @@ TEST(BatchSteer, EdgeThroughATreeIsNotCertifiedEvenWithEveryKnotOutsideIt) {
   BatchSteer strict(cfg);
   EXPECT_FALSE(strict.steerOne({0, 1, 0}, {20, 1, 0}).cert.certified);
 }
+
+/// Every certificate's clearance is the host check of its own trajectory, bit for bit,
+/// whichever checker computed it; returns how many edges were checked.
+int expectHostClearance(const std::vector<SteerEdge>& got, const gto::env::Forest2D& forest, double margin) {
+  int checked = 0;
+  for (std::size_t i = 0; i < got.size(); ++i) {
+    if (!got[i].cert.converged) continue;
+    const auto rep = gto::env::trajectoryClearance(forest, got[i].trajectory(), margin);
+    EXPECT_TRUE(sameBits(got[i].cert.minClearance, rep.minClearance)) << i;
+    EXPECT_EQ(got[i].cert.collisionFree, rep.collisionFree) << i;
+    ++checked;
+  }
+  return checked;
+}
+
+TEST(BatchSteer, ClearanceRunsOnTheSolvingBackendsChecker) {
+  gto::env::ForestParams fp;
+  fp.bounds = {0, 0, 30, 30};
+  fp.trees = 25;
+  fp.minRadius = 0.5;
+  fp.maxRadius = 1.5;
+  fp.clearStart = {4, 4};
+  fp.clearGoal = {26, 26};
+  fp.clearRadius = 2;
+  fp.seed = 3;
+  const gto::env::Forest2D forest = gto::env::generateForest(fp);
+  const auto pairs = randomPairs(60, 17);
+  for (const char* backend : {"serial", "parallel"}) {
+    auto cfg = gto::test::testConfig(2.0, &forest);
+    cfg.backend = backend;
+    cfg.threads = 2;
+    cfg.margin = 0.1;
+    BatchSteer steer(cfg);
+    EXPECT_STREQ(steer.clearanceName(), backend);
+    const auto got = steer.steer(pairs);
+    int free = 0;
+    for (const auto& e : got) free += e.cert.collisionFree ? 1 : 0;
+    EXPECT_GE(expectHostClearance(got, forest, 0.1), 50) << backend;
+    EXPECT_GT(free, 5) << backend;
+    EXPECT_LT(free, 55) << backend;  // both outcomes, or the comparison means little
+    EXPECT_GT(steer.stats().checkSeconds, 0.0);
+  }
+  BatchSteer none(gto::test::testConfig());
+  EXPECT_STREQ(none.clearanceName(), "none");
+}
+
+#ifdef GTO_HAVE_CUDA_BACKEND
+TEST(BatchSteer, CudaBackendChecksClearanceOnTheGpu) {
+  if (gto::CudaBackend::deviceCount() == 0) GTEST_SKIP() << "no CUDA device";
+  const gto::env::Forest2D forest = gto::test::smallForest();
+  auto cfg = gto::test::testConfig(2.0, &forest);
+  cfg.backend = "cuda";
+  BatchSteer steer(cfg);
+  EXPECT_STREQ(steer.clearanceName(), "cuda");
+  const auto pairs = randomPairs(200, 23);
+  const auto got = steer.steer(pairs);
+  EXPECT_GE(expectHostClearance(got, forest, 0.0), 180);
+  // One edge alone (certify() of a single result) goes through the same checker.
+  EXPECT_TRUE(sameBits(steer.certify(got[7].result).minClearance, got[7].cert.minClearance));
+}
+#endif
 
 TEST(BatchSteer, CacheHitsAreIdenticalAndNotSolvedAgain) {
   BatchSteer steer(gto::test::testConfig());

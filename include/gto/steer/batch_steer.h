@@ -20,6 +20,7 @@
 
 #include "gto/colloc/backend.h"
 #include "gto/colloc/edge.h"
+#include "gto/env/clearance_batch.h"
 #include "gto/env/forest.h"
 #include "gto/span.h"
 #include "gto/steer/dubins_space.h"
@@ -38,8 +39,9 @@ struct Certificate {
   /// The trajectory meets its constraints: maxDefect <= defectTol and maxBoundViolation <=
   /// boundTol (BatchSteer::defectTol(), boundTol()); false without knots or when not finite.
   bool boundsMet = false;
-  /// Certified dense clearance >= margin along the whole spline (env::trajectoryClearance);
-  /// true without a forest; false when not converged (nothing worth checking).
+  /// Certified dense clearance >= margin along the whole spline (env::trajectoryClearance's
+  /// bound, computed by the checker of the solving backend: on the GPU for CUDA); true
+  /// without a forest; false when not converged (nothing worth checking).
   bool collisionFree = false;
   bool certified = false;          ///< converged && boundsMet && collisionFree
   double maxDefect = 0;            ///< the solver's largest |defect| (m, rad); NaN without knots
@@ -120,6 +122,9 @@ class BatchSteer {
 
   /// Name of the backend in use: "cuda", "parallel" or "serial".
   const char* backendName() const { return backend_->name(); }
+  /// Where the dense clearance checks run: the solving backend's name, or "none" without a
+  /// forest.
+  const char* clearanceName() const { return clearance_ ? clearance_->name() : "none"; }
   /// Why that backend: for "auto", what was tried; otherwise "requested".
   const std::string& backendNote() const { return note_; }
   /// The configuration (with the tolerances as given, 0 meaning default).
@@ -147,9 +152,12 @@ class BatchSteer {
     std::size_t operator()(const Key& k) const;
   };
   static Key keyOf(const PosePair& p);
+  /// The certificate given the clearance check's outcome (null: not checked).
+  Certificate certifyChecked(const EdgeResult& result, const env::BatchClearanceResult* check) const;
 
   BatchSteerConfig config_;
   std::unique_ptr<SteerBackend> backend_;
+  std::unique_ptr<env::BatchClearance> clearance_;  ///< on the backend's device; null without a forest
   std::string note_;
   double defectTol_ = 0, boundTol_ = 0;
   mutable std::mutex mutex_;  ///< guards cache_ and stats_
