@@ -18,6 +18,8 @@ set(GTO_RESOURCE_CHECKS
   # The Dubins solver kernel, float and double; the double one is exempt for now (a 24-byte
   # stack frame at 255 registers, declared in cuda/dubins_kernel.cu).
   "dubins_kernel|cuda/dubins_kernel.cu|dubinsSolveKernel|dubinsSolveKernelId"
+  # The dense clearance kernel (one warp per trajectory).
+  "clearance_kernel|cuda/clearance_kernel.cu|clearanceKernel"
 )
 
 # Every target under `dir` (recursively) whose sources include `src` gets its compile

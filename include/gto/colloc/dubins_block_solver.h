@@ -737,8 +737,11 @@ class DubinsBlockSolver {
         const Lu<T, kB>& P = wk_.P[s * (2 * m + 1)];
         DubinsElimScratch<T>& es = wk_.elim[m];
         if (c < kC) {
-          BVec v = BVec::zero();
-          v[kW + c] = T(1);
+          // Unit vector e_{kW + c}, written with constant indices: a register array indexed
+          // by a runtime value would go to local memory on the GPU.
+          BVec v;
+          GTO_UNROLL
+          for (int i = 0; i < kB; ++i) v[i] = i == kW + c ? T(1) : T(0);
           const BVec x = P.solve(v);
           GTO_UNROLL
           for (int r = 0; r < kC; ++r) es.g(r, c) = x[kW + r];
