@@ -4,7 +4,7 @@
 /// optimized, certified trajectories (BatchSteer on the GPU when there is one, else on all
 /// CPU cores). Prints progress and a summary, re-checks the final path independently of the
 /// planner, and writes an SVG (trees, roadmap or tree, path with headings) and a JSON file
-/// (the path's states, times and turn rates).
+/// (the path's states, times and turn rates, and every edge's optimized knots).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -55,22 +55,28 @@ struct PathPoint {
   double x, y, theta, t, u;  ///< position [m], heading [rad], time [s], turn rate [rad/s]
 };
 
-/// Times and turn rates along the planner's dense path: the states lie on the optimized
-/// trajectories a few centimetres apart, so arc length is the chord sum to O(step^2 / rho^2)
-/// and the turn rate is the heading change per time step.
-std::vector<PathPoint> pathPoints(const ompl::geometric::PathGeometric& path, double speed) {
+/// The path's poses with exact times and turn rates, from the optimized trajectories of its
+/// edges (Trajectory::stateAt and controlAt): every knot, and between knots at most dt
+/// seconds apart; edge k's times are offset by the durations of edges 0 .. k-1.
+std::vector<PathPoint> trajectoryPoints(const std::vector<gto::Trajectory>& edges, double dt) {
   std::vector<PathPoint> pts;
-  double t = 0;
-  for (std::size_t i = 0; i < path.getStateCount(); ++i) {
-    const gto::steer::Pose p = gto::steer::DubinsCarSpace::pose(path.getState(i));
-    if (i > 0) t += std::hypot(p[0] - pts.back().x, p[1] - pts.back().y) / speed;
-    pts.push_back({p[0], p[1], p[2], t, 0.0});
+  double offset = 0;
+  auto add = [&](const gto::Trajectory& tr, double t) {
+    const auto s = tr.stateAt(t);
+    pts.push_back({s[0], s[1], s[2], offset + t, tr.controlAt(t)});
+  };
+  for (const gto::Trajectory& tr : edges) {
+    for (std::size_t k = 0; k + 1 < tr.times.size(); ++k) {
+      const double a = tr.times[k], b = tr.times[k + 1];
+      const int m = std::max(1, static_cast<int>(std::ceil((b - a) / dt)));
+      for (int i = 0; i < m; ++i) add(tr, a + (b - a) * i / m);
+    }
+    offset += tr.times.empty() ? 0.0 : tr.times.back();
   }
-  for (std::size_t i = 0; i + 1 < pts.size(); ++i) {
-    const double dt = pts[i + 1].t - pts[i].t;
-    pts[i].u = dt > 0 ? std::remainder(pts[i + 1].theta - pts[i].theta, 2 * M_PI) / dt : 0.0;
+  if (!edges.empty() && !edges.back().times.empty()) {  // the goal: the last edge's last knot
+    offset -= edges.back().times.back();
+    add(edges.back(), edges.back().times.back());
   }
-  if (pts.size() >= 2) pts.back().u = pts[pts.size() - 2].u;
   return pts;
 }
 
@@ -269,11 +275,18 @@ int main(int argc, char** argv) {
     std::vector<PathPoint> pts;
     double minClear = std::numeric_limits<double>::infinity();
     const bool solved = pdef->hasExactSolution();
+    std::vector<gto::Trajectory> edges;
+    std::size_t pathStates = 0;
     if (solved) {
       const auto* path = pdef->getSolutionPath()->as<ompl::geometric::PathGeometric>();
-      pts = pathPoints(*path, sc.speed);
-      // Independent re-check of the returned states: clearance and bounds, here, not the planner's.
-      for (const auto& q : pts) minClear = std::min(minClear, sc.forest.clearance(q.x, q.y));
+      pathStates = path->getStateCount();
+      // Independent re-check of the returned states: clearance, here, not the planner's.
+      for (std::size_t i = 0; i < pathStates; ++i) {
+        const gto::steer::Pose q = gto::steer::DubinsCarSpace::pose(path->getState(i));
+        minClear = std::min(minClear, sc.forest.clearance(q[0], q[1]));
+      }
+      edges = prm != nullptr ? prm->bestTrajectories() : rrt->bestTrajectories();
+      pts = trajectoryPoints(edges, 0.02 * sc.rho / sc.speed);
     }
     std::printf("\nsummary\n");
     std::printf("  planner                  %s, %s backend\n", p->getName().c_str(), steer->backendName());
@@ -289,7 +302,7 @@ int main(int argc, char** argv) {
                 st.solveSeconds > 0 ? double(st.solved) / st.solveSeconds : 0.0, st.solveSeconds, st.checkSeconds);
     std::printf("  planning time            %.3f s\n", total);
     if (solved)
-      std::printf("  path re-checked          %zu states, minimum clearance %.3f m (margin %.3f m): %s\n", pts.size(),
+      std::printf("  path re-checked          %zu states, minimum clearance %.3f m (margin %.3f m): %s\n", pathStates,
                   minClear, sc.margin, minClear >= sc.margin ? "ok" : "COLLISION");
 
     const std::string title = p->getName() + " on " + steer->backendName();
@@ -313,6 +326,16 @@ int main(int argc, char** argv) {
       nlohmann::json path = nlohmann::json::array();
       for (const auto& q : pts) path.push_back({{"x", q.x}, {"y", q.y}, {"theta", q.theta}, {"t", q.t}, {"u", q.u}});
       j["path"] = path;
+      // The exact optimized trajectories, edge by edge: knots (x, y, theta, u) and their times.
+      nlohmann::json ej = nlohmann::json::array();
+      for (const gto::Trajectory& tr : edges) {
+        nlohmann::json knots = nlohmann::json::array();
+        for (std::size_t k = 0; k < tr.states.size(); ++k)
+          knots.push_back({{"x", tr.states[k][0]}, {"y", tr.states[k][1]}, {"theta", tr.states[k][2]},
+                           {"u", tr.controls[k]}, {"t", tr.times[k]}});
+        ej.push_back({{"duration_s", tr.times.back()}, {"speed", tr.speed}, {"knots", knots}});
+      }
+      j["edges"] = ej;
       std::ofstream(json) << j.dump(1) << "\n";
       std::printf("  wrote                    %s\n", json.c_str());
     }

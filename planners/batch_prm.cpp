@@ -109,6 +109,7 @@ void BatchPRMstar::freeRoadmap() {
   neighbors_.clear();
   edgeCount_ = 0;
   bestCost_ = std::numeric_limits<double>::infinity();
+  bestEdges_.clear();
   vertexCount_ = 0;
 }
 
@@ -163,6 +164,7 @@ ob::PlannerStatus BatchPRMstar::solve(const ob::PlannerTerminationCondition& ptc
   for (std::size_t id : startIds_) {
     if (bestCost_.load() > 0 && pdef_->getGoal()->isSatisfied(states_[id])) {
       bestCost_ = 0.0;
+      bestEdges_.clear();  // the start is the goal: a path of no edges
       const std::vector<const ob::State*> vertices{states_[id]};
       detail::reportSolution(this, pdef_, opt_, detail::solutionPath(si_, vertices, {}, pathStep_ / space_->car().speed),
                              vertices, 0.0);
@@ -341,11 +343,14 @@ bool BatchPRMstar::searchBestPath(std::vector<EdgeRef>* path, double* cost) {
 void BatchPRMstar::reportPath(const std::vector<EdgeRef>& path, double cost) {
   std::vector<const ob::State*> vertices{states_[path.front().from]};
   std::vector<const Trajectory*> edges;
+  std::vector<std::shared_ptr<const Trajectory>> kept;
   for (const EdgeRef& r : path) {
     const Edge& e = out_[r.from][r.index];
     vertices.push_back(states_[e.to]);
     edges.push_back(e.trajectory.get());
+    kept.push_back(e.trajectory);
   }
+  bestEdges_.set(std::move(kept));
   detail::reportSolution(this, pdef_, opt_, detail::solutionPath(si_, vertices, edges, pathStep_ / space_->car().speed),
                          vertices, cost);
 }

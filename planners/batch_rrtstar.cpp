@@ -109,6 +109,7 @@ void BatchRRTstar::freeTree() {
   goalTried_.clear();
   neighbors_.clear();
   bestCost_ = std::numeric_limits<double>::infinity();
+  bestEdges_.clear();
   nodeCount_ = 0;
 }
 
@@ -180,6 +181,7 @@ ob::PlannerStatus BatchRRTstar::solve(const ob::PlannerTerminationCondition& ptc
   for (const Node& n : nodes_) {
     if (n.parent == kNone && bestCost_.load() > 0 && pdef_->getGoal()->isSatisfied(n.state)) {
       bestCost_ = 0.0;
+      bestEdges_.clear();  // the start is the goal: a path of no edges
       const std::vector<const ob::State*> vertices{n.state};
       detail::reportSolution(this, pdef_, opt_, detail::solutionPath(si_, vertices, {}, pathStep_ / space_->car().speed),
                              vertices, 0.0);
@@ -418,12 +420,18 @@ void BatchRRTstar::updateBestSolution() {
   std::reverse(chain.begin(), chain.end());
   std::vector<const ob::State*> vertices;
   std::vector<const Trajectory*> edges;
+  std::vector<std::shared_ptr<const Trajectory>> kept;
   for (std::size_t i = 0; i < chain.size(); ++i) {
     vertices.push_back(nodes_[chain[i]].state);
-    if (i > 0) edges.push_back(nodes_[chain[i]].trajectory.get());
+    if (i > 0) {
+      edges.push_back(nodes_[chain[i]].trajectory.get());
+      kept.push_back(nodes_[chain[i]].trajectory);
+    }
   }
   vertices.push_back(goal_);
   edges.push_back(best->trajectory.get());
+  kept.push_back(best->trajectory);
+  bestEdges_.set(std::move(kept));
   bestCost_ = bestCost;
   detail::reportSolution(this, pdef_, opt_, detail::solutionPath(si_, vertices, edges, pathStep_ / space_->car().speed),
                          vertices, bestCost);

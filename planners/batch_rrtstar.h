@@ -121,6 +121,9 @@ class BatchRRTstar : public ompl::base::Planner {
   const std::vector<RrtRound>& rounds() const { return rounds_; }
   /// Cost of the best solution so far [m]; infinity without one. Safe from any thread.
   double bestCost() const { return bestCost_.load(); }
+  /// The best path's optimized trajectories, edge by edge from the start (each with its own
+  /// times from 0); empty without a path. Safe from any thread.
+  std::vector<Trajectory> bestTrajectories() const { return bestEdges_.get(); }
   /// The steering entry point.
   const std::shared_ptr<steer::BatchSteer>& batchSteer() const { return steer_; }
 
@@ -188,6 +191,7 @@ class BatchRRTstar : public ompl::base::Planner {
   std::vector<RrtRound> rounds_;
   std::size_t denseRejected_ = 0;     ///< counter for the round in progress
   std::atomic<double> bestCost_{std::numeric_limits<double>::infinity()};
+  detail::BestEdges bestEdges_;  ///< the best path's edges
   std::atomic<std::uint64_t> roundCount_{0}, edgesSolved_{0}, nodeCount_{0};
 };
 

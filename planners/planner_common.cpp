@@ -254,4 +254,22 @@ void reportSolution(const ob::Planner* planner, const ob::ProblemDefinitionPtr& 
   if (const auto& callback = pdef->getIntermediateSolutionCallback()) callback(planner, vertices, ob::Cost(cost));
 }
 
+void BestEdges::set(std::vector<std::shared_ptr<const Trajectory>> edges) {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  edges_ = std::move(edges);
+}
+
+std::vector<Trajectory> BestEdges::get() const {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  std::vector<Trajectory> out;
+  out.reserve(edges_.size());
+  for (const auto& e : edges_) out.push_back(*e);
+  return out;
+}
+
+void BestEdges::clear() {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  edges_.clear();
+}
+
 }  // namespace gto::planners::detail

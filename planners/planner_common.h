@@ -8,6 +8,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -144,5 +145,21 @@ void reportSolution(const ompl::base::Planner* planner, const ompl::base::Proble
 inline std::uint64_t edgeKey(std::size_t from, std::size_t to) {
   return (static_cast<std::uint64_t>(from) << 32) | static_cast<std::uint64_t>(to);
 }
+
+/// The best path's edges, start to goal, kept so that callers can read the exact optimized
+/// trajectories (knots, turn rates, times) and not only the dense states. Thread-safe.
+class BestEdges {
+ public:
+  /// Replaces the kept path.
+  void set(std::vector<std::shared_ptr<const Trajectory>> edges);
+  /// Copies of the kept trajectories; empty without a path.
+  std::vector<Trajectory> get() const;
+  /// Forgets the path.
+  void clear();
+
+ private:
+  mutable std::mutex mutex_;
+  std::vector<std::shared_ptr<const Trajectory>> edges_;
+};
 
 }  // namespace gto::planners::detail

@@ -199,6 +199,33 @@ double recheckSolution(const Problem& p, const ob::Planner& planner, double path
   return cost;
 }
 
+/// The planner's bestTrajectories(): the exact optimized edges of its best path, start to
+/// goal, joined at the vertices, with durations that add up to the reported cost.
+void checkBestTrajectories(const std::vector<gto::Trajectory>& edges, double cost, double speed) {
+  ASSERT_FALSE(edges.empty());
+  double length = 0;
+  for (std::size_t k = 0; k < edges.size(); ++k) {
+    const gto::Trajectory& t = edges[k];
+    ASSERT_GE(t.states.size(), 2u) << "edge " << k;
+    EXPECT_EQ(t.times.size(), t.states.size()) << "edge " << k;
+    EXPECT_EQ(t.controls.size(), t.states.size()) << "edge " << k;
+    EXPECT_EQ(t.times.front(), 0.0) << "edge " << k;
+    length += speed * t.times.back();
+    if (k + 1 < edges.size()) {
+      const auto &a = t.states.back(), &b = edges[k + 1].states.front();
+      EXPECT_NEAR(a[0], b[0], 1e-9) << "joint " << k;
+      EXPECT_NEAR(a[1], b[1], 1e-9) << "joint " << k;
+      EXPECT_NEAR(std::remainder(a[2] - b[2], 2 * M_PI), 0.0, 1e-9) << "joint " << k;
+    }
+  }
+  const auto &s = edges.front().states.front(), &g = edges.back().states.back();
+  EXPECT_NEAR(s[0], kStart[0], 1e-9);
+  EXPECT_NEAR(s[1], kStart[1], 1e-9);
+  EXPECT_NEAR(g[0], kGoal[0], 1e-9);
+  EXPECT_NEAR(g[1], kGoal[1], 1e-9);
+  EXPECT_NEAR(length, cost, 1e-9 * cost);  // the length objective: cost = v t_f per edge
+}
+
 /// The analytic Dubins length start -> goal: no path of the car is shorter.
 double lowerBound(const Problem& p) {
   ob::ScopedState<> s(p.si), g(p.si);
@@ -278,6 +305,7 @@ TEST(BatchPRMstar, SolvesASmallForestWithACertifiedPathAndNonIncreasingCost) {
   const double recheckedCost = recheckSolution(p, *planner, planner->getPathStep());
   EXPECT_NEAR(recheckedCost, cost, 1e-9 * cost);
   EXPECT_GE(cost, lowerBound(p) * (1 - 1e-6));
+  checkBestTrajectories(planner->bestTrajectories(), cost, p.steer->car().speed);
 
   // Planner data: the start and goal tagged, every certified edge directed with its cost.
   ob::PlannerData data(p.si);
@@ -304,9 +332,11 @@ TEST(BatchPRMstar, AContinuedSolveKeepsTheRoadmapAndClearForgetsIt) {
   ASSERT_EQ(planner.solve(afterRounds(planner, 2)), ob::PlannerStatus::EXACT_SOLUTION);
   EXPECT_EQ(planner.rounds()[1].vertices, vertices + 40);  // grown, start and goal not re-added
   EXPECT_LE(planner.rounds()[1].bestCost, planner.rounds()[0].bestCost);
+  EXPECT_FALSE(planner.bestTrajectories().empty());
   planner.clear();
   EXPECT_TRUE(planner.rounds().empty());
   EXPECT_TRUE(std::isinf(planner.bestCost()));
+  EXPECT_TRUE(planner.bestTrajectories().empty());
   ob::PlannerData data(p.si);
   planner.getPlannerData(data);
   EXPECT_EQ(data.numVertices(), 0u);
@@ -399,6 +429,7 @@ TEST(BatchRRTstar, SolvesASmallForestWithACertifiedPathAndRewiring) {
   const double recheckedCost = recheckSolution(p, *planner, planner->getPathStep());
   EXPECT_NEAR(recheckedCost, cost, 1e-9 * cost);
   EXPECT_GE(cost, lowerBound(p) * (1 - 1e-6));
+  checkBestTrajectories(planner->bestTrajectories(), cost, p.steer->car().speed);
 
   // Planner data: a tree (one in-edge per non-root node) plus goal connections into the goal.
   ob::PlannerData data(p.si);
