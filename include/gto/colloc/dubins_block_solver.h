@@ -360,6 +360,15 @@ class DubinsBlockSolver {
       }
       if (accepted && !ls.fType) addToFilter((T(1) - T(1e-5)) * theta0, phi0 - T(1e-5) * theta0);
       if (!accepted) {
+        // Ipopt's "solved to acceptable level": no trial point is accepted, but the iterate
+        // meets every separate tolerance and its overall error is within kAcceptFactor of tol.
+        // Seen at N = 200: the step is ~1e-11 relative, the dual residual stalls at ~1e-7 from
+        // rounding, and the cost is the multi-start optimum to 1e-15.
+        if (e0.primal <= opt_.primalTol && e0.dual <= opt_.dualTol && e0.comp <= opt_.complTol &&
+            e0.overall <= kAcceptFactor * opt_.tol) {
+          rep.status = EdgeStatus::kConverged;
+          return rep;
+        }
         rep.status = EdgeStatus::kNumericalFailure;
         rep.failure = DubinsFailure::kLineSearch;
         if (e0.primal > opt_.primalTol && stationaryInfeasibility(e0.primal)) {
@@ -380,6 +389,10 @@ class DubinsBlockSolver {
     T theta0, phi0, dirDeriv;
     bool fType;
   };
+
+  /// Overall error accepted, as a multiple of tol, where the line search can make no progress
+  /// (Ipopt: acceptable_tol 1e-6 against tol 1e-8).
+  static constexpr T kAcceptFactor = T(1000);
 
   GTO_HD_INLINE static bool finite(T v) { return v - v == T(0); }
   GTO_HD_INLINE bool fixedVar(int k, int i) const { return i < 3 && (k == 0 || k == n_); }

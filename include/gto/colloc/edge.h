@@ -14,7 +14,9 @@ namespace gto {
 
 /// Why the solve of one edge stopped.
 enum class EdgeStatus : std::uint8_t {
-  kConverged = 0,        ///< primal, dual and complementarity tolerances met
+  /// Primal, dual and complementarity tolerances met, and the overall error within tol (or
+  /// within 1000 tol where no step can improve the iterate: Ipopt's acceptable level).
+  kConverged = 0,
   kLocallyInfeasible,    ///< stuck at a point that minimizes the constraint violation
   kMaxIterations,        ///< iteration limit reached first
   kNumericalFailure,     ///< non-finite values, failed factorization or line search
