@@ -17,6 +17,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <iostream>
+#include <iterator>
 #include <limits>
 #include <map>
 #include <memory>
@@ -57,6 +58,20 @@
 #include "planners/batch_rrtstar.h"
 
 namespace {
+
+/// OMPL 1.5.2's BIT* with only the progress properties that are safe to read while it plans.
+/// Benchmark samples progress from a second thread; BIT*'s graph-size properties walk the
+/// vertex set it is changing and crash (SIGSEGV in ImplicitGraph::numVertices, seen in runs of
+/// a few seconds). The best cost and the iteration count are plain values.
+class BenchBITstar : public ompl::geometric::BITstar {
+ public:
+  explicit BenchBITstar(const ompl::base::SpaceInformationPtr& si) : ompl::geometric::BITstar(si) {
+    for (auto it = plannerProgressProperties_.begin(); it != plannerProgressProperties_.end();) {
+      const bool keep = it->first.rfind("best cost", 0) == 0 || it->first.rfind("iterations", 0) == 0;
+      it = keep ? std::next(it) : plannerProgressProperties_.erase(it);
+    }
+  }
+};
 
 namespace po = boost::program_options;
 namespace ob = ompl::base;
@@ -466,7 +481,7 @@ nlohmann::json benchmarkScenario(const gto::env::Scenario& sc, const std::string
           p = std::make_shared<og::PRMstar>(si);
           break;
         case Kind::kBitStar:
-          p = std::make_shared<og::BITstar>(si);
+          p = std::make_shared<BenchBITstar>(si);
           break;
         case Kind::kSst:
           continue;

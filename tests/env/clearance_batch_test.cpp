@@ -172,13 +172,14 @@ TEST(BatchClearance, CudaCheckerIsTheHostCheckBitForBit) {
   gto::CudaClearance gpu(f);
   EXPECT_STREQ(gpu.name(), "cuda");
   expectBatch(gpu, f, "cuda");
-  EXPECT_GT(gpu.lastGpuMs(), 0.0);
+  EXPECT_EQ(gpu.lastGpuMs(), 0.0);  // the last call of expectBatch was empty: nothing ran
   // A larger batch (buffers grow), twice: the same bits both times.
   const std::vector<Trajectory> trs = testTrajectories();
   std::vector<const Trajectory*> ptrs;
   for (int r = 0; r < 50; ++r)
     for (const Trajectory& t : trs) ptrs.push_back(&t);
   const auto a = gpu.check(ptrs, 0.2, 0.0);
+  EXPECT_GT(gpu.lastGpuMs(), 0.0);
   const auto b = gpu.check(ptrs, 0.2, 0.0);
   for (std::size_t i = 0; i < ptrs.size(); ++i) {
     expectSame(a[i].report, b[i].report, "repeat " + std::to_string(i));
