@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """Plots the seed's three figures from bench_trajopt JSON files (python3-matplotlib).
 
-usage: scripts/plot_bench.py OUT_DIR FILE.json [FILE.json ...]
+usage: scripts/plot_bench.py OUT_DIR FILE.json|FILE.txt [...]
+(.txt: bench_trajopt's printed table, for runs whose JSON was not kept.)
 Rows of all files are merged; a (figure, backend, N, batch) seen twice keeps the last.
 Writes OUT_DIR/fig1_one_pair.png, fig2_ten_pairs.png, fig3_batch.png.
 """
@@ -14,13 +15,32 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 
+def printed_rows(path):
+    """Rows of bench_trajopt's printed table (figure backend N batch median[s] per-edge[ms]
+    edges/s it/start conv ...), for runs whose JSON was not kept; '#' lines are comments."""
+    rows = []
+    with open(path) as f:
+        for line in f:
+            w = line.split()
+            if not w or w[0].startswith("#") or w[0] not in ("1", "2", "3"):
+                continue
+            rows.append({"figure": w[0], "backend": w[1], "intervals": int(w[2]), "batch": int(w[3]),
+                         "median_s": float(w[4]), "per_edge_ms": float(w[5]), "edges_per_s": float(w[6]),
+                         "iterations_per_start": float(w[7]), "converged_share": float(w[8])})
+    return rows
+
+
 def load(paths):
     rows, meta = {}, []
     for p in paths:
-        with open(p) as f:
-            j = json.load(f)
-        meta.append(j)
-        for r in j.get("rows", []):
+        if p.endswith(".txt"):
+            found = printed_rows(p)
+        else:
+            with open(p) as f:
+                j = json.load(f)
+            meta.append(j)
+            found = j.get("rows", [])
+        for r in found:
             rows[(r["figure"], r["backend"], r["intervals"], r["batch"])] = r
     return list(rows.values()), meta
 
