@@ -232,14 +232,21 @@ bool denseStatesValid(const ob::SpaceInformation& si, const steer::DubinsCarSpac
 std::shared_ptr<ompl::geometric::PathGeometric> solutionPath(const ob::SpaceInformationPtr& si,
                                                              const std::vector<const ob::State*>& vertices,
                                                              const std::vector<const Trajectory*>& edges, double dt) {
-  auto path = std::make_shared<ompl::geometric::PathGeometric>(si);
+  auto path = std::make_shared<OptimizedPath>(si);
   path->append(vertices.front());
+  double length = 0, maxSpeed = 0;
   for (std::size_t i = 0; i < edges.size(); ++i) {
     const ompl::geometric::PathGeometric dense = steer::toPathGeometric(si, *edges[i], dt);
     // States 1 .. n-2 are the edge's interior; the joint is the vertex itself.
     for (std::size_t j = 1; j + 1 < dense.getStateCount(); ++j) path->append(dense.getState(j));
     path->append(vertices[i + 1]);
+    length += edges[i]->speed * edges[i]->times.back();
+    maxSpeed = std::max(maxSpeed, edges[i]->speed);
   }
+  // The Hermite spline's speed stays within a few per mille of v (the collocation error), and
+  // the joints are the vertices, within rounding of the end knots: 10% and 1 mm are margins
+  // for that, small against a missing piece of path.
+  path->seal(length, 1.1 * maxSpeed * dt + 1e-3);
   return path;
 }
 
@@ -272,4 +279,39 @@ void BestEdges::clear() {
   edges_.clear();
 }
 
+}  // namespace gto::planners::detail
+
+namespace gto::planners {
+
+namespace ob = ompl::base;
+
+void OptimizedPath::seal(double trajectoryLength, double maxHop) {
+  snapshot_.clear();
+  for (const ob::State* st : states_) snapshot_.push_back(steer::DubinsCarSpace::pose(st));
+  length_ = trajectoryLength;
+  maxHop_ = maxHop;
+}
+
+bool OptimizedPath::sealed() const {
+  if (snapshot_.empty() || snapshot_.size() != states_.size()) return false;
+  for (std::size_t i = 0; i < states_.size(); ++i)
+    if (steer::DubinsCarSpace::pose(states_[i]) != snapshot_[i]) return false;
+  return true;
+}
+
+double OptimizedPath::length() const { return sealed() ? length_ : PathGeometric::length(); }
+
+bool OptimizedPath::check() const {
+  if (!sealed()) return PathGeometric::check();
+  for (std::size_t i = 0; i < states_.size(); ++i) {
+    if (!si_->satisfiesBounds(states_[i]) || !si_->isValid(states_[i])) return false;
+    if (i > 0 && std::hypot(snapshot_[i][0] - snapshot_[i - 1][0], snapshot_[i][1] - snapshot_[i - 1][1]) > maxHop_)
+      return false;
+  }
+  return true;
+}
+
+}  // namespace gto::planners
+
+namespace gto::planners::detail {
 }  // namespace gto::planners::detail

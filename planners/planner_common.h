@@ -124,11 +124,48 @@ std::vector<double> denseTimes(const Trajectory& trajectory, double dt);
 bool denseStatesValid(const ompl::base::SpaceInformation& si, const steer::DubinsCarSpace& space,
                       const Trajectory& trajectory, double dt);
 
+}  // namespace gto::planners::detail
+
+namespace gto::planners {
+
+/// The batch planners' solution path: the dense states of optimized trajectories. Consecutive
+/// states are joined by the trajectory, not by the state space's interpolate() (the analytic
+/// Dubins path between two states of a spline that turns a little tighter than rho between
+/// knots is a 2 pi rho loop), so the PathGeometric answers would be wrong for it: length()
+/// would add up such loops and check() would test them against the obstacles. While its
+/// states are as the planner wrote them, length() is the trajectories' length (the sum of
+/// speed * duration: the reported cost for the path-length objective) and check() checks
+/// every state with the SpaceInformation (bounds and validity) and that no two consecutive
+/// states are farther apart than the densification allows; once anything (e.g. OMPL's path
+/// simplifier) has changed a state, both are PathGeometric's own.
+class OptimizedPath : public ompl::geometric::PathGeometric {
+ public:
+  /// An empty path of si.
+  explicit OptimizedPath(const ompl::base::SpaceInformationPtr& si) : ompl::geometric::PathGeometric(si) {}
+  /// Marks the states written so far as the planner's: trajectory length [m] and the largest
+  /// distance between consecutive states [m] that check() accepts.
+  void seal(double trajectoryLength, double maxHop);
+  /// The trajectories' length while sealed, else PathGeometric::length().
+  double length() const override;
+  /// Every state valid and within maxHop of the next while sealed, else PathGeometric::check().
+  bool check() const override;
+  /// True while the states are those seal() saw.
+  bool sealed() const;
+
+ private:
+  std::vector<steer::Pose> snapshot_;
+  double length_ = 0, maxHop_ = 0;
+};
+
+}  // namespace gto::planners
+
+namespace gto::planners::detail {
+
 /// The solution path through vertices[0], ..., vertices[n] along edges[i] (vertices[i] ->
 /// vertices[i + 1]): each edge's optimized trajectory densified at time step dt
 /// (steer::toPathGeometric), joints shared, and the vertices' states written exactly at the
 /// joints (the solver's end knots equal them only up to rounding). One vertex and no edge
-/// give a one-state path.
+/// give a one-state path. The path is an OptimizedPath, sealed.
 std::shared_ptr<ompl::geometric::PathGeometric> solutionPath(const ompl::base::SpaceInformationPtr& si,
                                                              const std::vector<const ompl::base::State*>& vertices,
                                                              const std::vector<const Trajectory*>& edges, double dt);

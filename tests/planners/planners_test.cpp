@@ -226,6 +226,25 @@ void checkBestTrajectories(const std::vector<gto::Trajectory>& edges, double cos
   EXPECT_NEAR(length, cost, 1e-9 * cost);  // the length objective: cost = v t_f per edge
 }
 
+/// The solution is an OptimizedPath: its length is the cost, check() passes, and both become
+/// PathGeometric's once a state is changed; an invalid state fails check().
+void checkOptimizedPath(const Problem& p, double cost) {
+  auto* path = dynamic_cast<gto::planners::OptimizedPath*>(p.pdef->getSolutionPath().get());
+  ASSERT_NE(path, nullptr);
+  EXPECT_TRUE(path->sealed());
+  EXPECT_NEAR(path->length(), cost, 1e-9 * cost);
+  EXPECT_TRUE(path->check());
+  gto::planners::OptimizedPath copy = *path;  // the same states, still sealed
+  EXPECT_TRUE(copy.sealed());
+  // Move one interior state onto a tree: no longer the planner's states, and not valid.
+  ob::State* s = copy.getState(copy.getStateCount() / 2);
+  const auto& tree = p.forest.trees().front();
+  p.space->setPose(s, {tree.x, tree.y, 0.0});
+  EXPECT_FALSE(copy.sealed());
+  EXPECT_EQ(copy.length(), copy.og::PathGeometric::length());
+  EXPECT_FALSE(copy.check());
+}
+
 /// The analytic Dubins length start -> goal: no path of the car is shorter.
 double lowerBound(const Problem& p) {
   ob::ScopedState<> s(p.si), g(p.si);
@@ -306,6 +325,7 @@ TEST(BatchPRMstar, SolvesASmallForestWithACertifiedPathAndNonIncreasingCost) {
   EXPECT_NEAR(recheckedCost, cost, 1e-9 * cost);
   EXPECT_GE(cost, lowerBound(p) * (1 - 1e-6));
   checkBestTrajectories(planner->bestTrajectories(), cost, p.steer->car().speed);
+  checkOptimizedPath(p, cost);
 
   // Planner data: the start and goal tagged, every certified edge directed with its cost.
   ob::PlannerData data(p.si);
@@ -430,6 +450,7 @@ TEST(BatchRRTstar, SolvesASmallForestWithACertifiedPathAndRewiring) {
   EXPECT_NEAR(recheckedCost, cost, 1e-9 * cost);
   EXPECT_GE(cost, lowerBound(p) * (1 - 1e-6));
   checkBestTrajectories(planner->bestTrajectories(), cost, p.steer->car().speed);
+  checkOptimizedPath(p, cost);
 
   // Planner data: a tree (one in-edge per non-root node) plus goal connections into the goal.
   ob::PlannerData data(p.si);
@@ -719,10 +740,15 @@ TEST(BatchPlanners, RunInOmplBenchmark) {
     EXPECT_TRUE(status == std::to_string(ob::PlannerStatus::EXACT_SOLUTION) ||
                 status == std::to_string(ob::PlannerStatus::TIMEOUT))
         << pe.name << ": " << status;
-    // Not asserted: "correct solution BOOLEAN" (PathGeometric::check) and "solution length
-    // REAL". Both go through DubinsCarSpace between consecutive dense states, which the
-    // N = 16 trajectory turns ~0.2% tighter than rho, so the analytic path between them is a
-    // 2 pi rho loop (see the report on toPathGeometric); the cost is in "best cost REAL".
+    // OMPL's own columns describe the path right (OptimizedPath): PathGeometric's would add
+    // 2 pi rho loops between dense states of a spline that turns ~0.2% tighter than rho.
+    if (pe.runs[0].at("solved BOOLEAN") == "1") {
+      EXPECT_EQ(pe.runs[0].at("correct solution BOOLEAN"), "1") << pe.name;
+      // The log writes the length with 6 significant digits.
+      EXPECT_NEAR(std::stod(pe.runs[0].at("solution length REAL")), std::stod(pe.runs[0].at("best cost REAL")),
+                  1e-5 * std::stod(pe.runs[0].at("best cost REAL")))
+          << pe.name;
+    }
     EXPECT_EQ(pe.common.count("path_step"), 1u) << pe.name;  // the declared parameters
     EXPECT_NE(std::find(pe.progressPropertyNames.begin(), pe.progressPropertyNames.end(), "best cost REAL"),
               pe.progressPropertyNames.end())
