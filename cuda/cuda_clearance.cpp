@@ -67,10 +67,7 @@ CudaClearance::~CudaClearance() = default;
 
 std::vector<env::BatchClearanceResult> CudaClearance::check(Span<const Trajectory* const> trajectories,
                                                             double margin, double maxStep) {
-  if (!(margin >= 0) || !std::isfinite(margin))
-    throw std::invalid_argument("BatchClearance: margin must be >= 0 and finite");
-  if (!(maxStep >= 0) || !std::isfinite(maxStep))
-    throw std::invalid_argument("BatchClearance: maxStep must be >= 0 and finite (0: default)");
+  env::checkBatchClearanceArgs(margin, maxStep);
   const double step = maxStep > 0 ? maxStep : env::kDefaultClearanceStep;
   const std::lock_guard<std::mutex> turn(mutex_);
   Impl& m = *impl_;

@@ -35,6 +35,13 @@ void packIntervals(const Trajectory& trajectory, std::vector<PackedInterval>* ou
   }
 }
 
+void checkBatchClearanceArgs(double margin, double maxStep) {
+  if (!(margin >= 0) || !std::isfinite(margin))
+    throw std::invalid_argument("BatchClearance: margin must be >= 0 and finite");
+  if (!(maxStep >= 0) || !std::isfinite(maxStep))
+    throw std::invalid_argument("BatchClearance: maxStep must be >= 0 and finite (0: default)");
+}
+
 ClearanceReport clearanceReportOf(const Vector<double, kClearanceReduceWidth>& fold, double margin) {
   ClearanceReport r;
   r.minClearance = fold[0];
@@ -47,13 +54,6 @@ ClearanceReport clearanceReportOf(const Vector<double, kClearanceReduceWidth>& f
 
 namespace {
 
-void checkArgs(double margin, double maxStep) {
-  if (!(margin >= 0) || !std::isfinite(margin))
-    throw std::invalid_argument("BatchClearance: margin must be >= 0 and finite");
-  if (!(maxStep >= 0) || !std::isfinite(maxStep))
-    throw std::invalid_argument("BatchClearance: maxStep must be >= 0 and finite (0: default)");
-}
-
 class CpuClearance final : public BatchClearance {
  public:
   CpuClearance(const Forest2D& forest, unsigned threads)
@@ -63,7 +63,7 @@ class CpuClearance final : public BatchClearance {
 
   std::vector<BatchClearanceResult> check(Span<const Trajectory* const> trajectories, double margin,
                                           double maxStep) override {
-    checkArgs(margin, maxStep);
+    checkBatchClearanceArgs(margin, maxStep);
     const std::size_t n = trajectories.size();
     std::vector<BatchClearanceResult> out(n);
     auto one = [&](std::size_t i) {

@@ -112,6 +112,10 @@ GTO_HD Vector<double, kClearanceReduceWidth> blockTrajectoryClearance(const Exec
 /// appends its intervals to out; a single pose appends none.
 void packIntervals(const Trajectory& trajectory, std::vector<PackedInterval>* out);
 
+/// Throws std::invalid_argument for margin < 0 or maxStep < 0 (or not finite): the checks every
+/// BatchClearance::check() makes before anything else.
+void checkBatchClearanceArgs(double margin, double maxStep);
+
 /// Turns a block check's fold into trajectoryClearance's report.
 ClearanceReport clearanceReportOf(const Vector<double, kClearanceReduceWidth>& fold, double margin);
 
