@@ -388,11 +388,24 @@ struct Options {
   int runs = 5;
   std::string backend = "auto";
   int intervals = 16;
+  std::string precision = "double";          ///< our solver's arithmetic
+  std::vector<std::string> params;           ///< NAME=VALUE for our planners
   double range = 0;
   double updateStep = 0.005;
   double sstStep = 0.1, sstGoalTol = 0, sstSelection = 0, sstPruning = 0;
   bool verbose = false;
 };
+
+/// Sets the NAME=VALUE parameters on one of our planners: those it declares (a name none of
+/// them declares is refused after they are made); a value it refuses is a usage error.
+void setOurParams(ob::Planner& p, const std::vector<std::string>& params) {
+  for (const std::string& kv : params) {
+    const std::size_t eq = kv.find('=');
+    const std::string name = kv.substr(0, eq), value = kv.substr(eq + 1);
+    if (p.params().hasParam(name) && !p.params().setParam(name, value))
+      throw UsageError{"cannot set " + p.getName() + "'s " + name + " to '" + value + "'"};
+  }
+}
 
 /// Benchmarks the planners on one scenario; returns the forest's JSON.
 nlohmann::json benchmarkScenario(const gto::env::Scenario& sc, const std::string& tag,
@@ -444,11 +457,13 @@ nlohmann::json benchmarkScenario(const gto::env::Scenario& sc, const std::string
       cfg.solve.intervals = opt.intervals;
       cfg.solve.starts = 0;  // the analytic Dubins path as the only initial guess
       cfg.solve.dubinsWarmStart = true;
+      cfg.solve.precision = opt.precision == "float" ? gto::Precision::kFloat : gto::Precision::kDouble;
       cfg.car = {sc.speed, sc.rho};
       cfg.forest = &sc.forest;
       cfg.margin = sc.margin;
       steer = std::make_shared<gto::steer::BatchSteer>(cfg);
-      std::printf("backend: %s (%s)%s\n", steer->backendName(), steer->backendNote().c_str(),
+      std::printf("backend: %s (%s), N = %d, %s%s\n", steer->backendName(), steer->backendNote().c_str(), opt.intervals,
+                  opt.precision.c_str(),
                   std::string(steer->backendName()) == "cuda" ? "" : ": no GPU in use, steering on the CPU");
       // Warm the backend (CUDA context, thread pool) before Benchmark measures memory and time.
       (void)steer->steerOne(sc.start, {sc.start[0] + 2 * sc.rho * std::cos(sc.start[2]),
@@ -486,9 +501,17 @@ nlohmann::json benchmarkScenario(const gto::env::Scenario& sc, const std::string
         case Kind::kSst:
           continue;
       }
+      if (dense.count(p.get()) != 0) setOurParams(*p, opt.params);
       dense.emplace(p.get(), false);
       if (!ss.getPlanner()) ss.setPlanner(p);  // so that SimpleSetup::setup() allocates no default planner
       bench.addPlanner(p);
+    }
+    for (const std::string& kv : opt.params) {
+      const std::string name = kv.substr(0, kv.find('='));
+      const bool declared = std::any_of(dense.begin(), dense.end(), [&](const auto& d) {
+        return d.second && d.first->params().hasParam(name);
+      });
+      if (!declared) throw UsageError{"--param: none of the batch planners benchmarked has a parameter '" + name + "'"};
     }
     bench.setPreRunEvent([steer](const ob::PlannerPtr&) {
       if (steer) {
@@ -710,6 +733,10 @@ int main(int argc, char** argv) {
        "comma-separated: batch-prm, batch-rrtstar, rrtstar, prmstar, bitstar, sst")
       ("backend", po::value(&opt.backend)->default_value(opt.backend), "our planners' steering: auto | cuda | parallel | serial")
       ("intervals,n", po::value(&opt.intervals)->default_value(opt.intervals), "collocation intervals per edge (ours)")
+      ("precision", po::value(&opt.precision)->default_value(opt.precision), "our solver's arithmetic: double | float")
+      ("param", po::value(&opt.params)->composing(),
+       "NAME=VALUE: a parameter of our planners (repeatable), set on each of them that declares it, e.g. "
+       "initial_samples=50 (names: planners/batch_prm.h, batch_rrtstar.h)")
       ("range", po::value(&opt.range)->default_value(opt.range),
        "extension range of RRT* and BatchRRTstar [m] (0: 0.2 x the space's maximum extent, OMPL's rule)")
       ("update", po::value(&opt.updateStep)->default_value(opt.updateStep), "progress sampling period [s]")
@@ -745,6 +772,9 @@ int main(int argc, char** argv) {
     if (!(rho > 0) || !std::isfinite(rho)) throw UsageError{"--rho must be positive"};
     if (opt.backend != "auto" && opt.backend != "cuda" && opt.backend != "parallel" && opt.backend != "serial")
       throw UsageError{"unknown backend '" + opt.backend + "' (auto, cuda, parallel, serial)"};
+    if (opt.precision != "double" && opt.precision != "float") throw UsageError{"--precision must be double or float"};
+    for (const std::string& kv : opt.params)
+      if (kv.find('=') == std::string::npos || kv.front() == '=') throw UsageError{"--param wants NAME=VALUE, not '" + kv + "'"};
     if (!(opt.range >= 0) || !std::isfinite(opt.range)) throw UsageError{"--range must be >= 0"};
     if (!(opt.updateStep >= 0.001) || !(opt.updateStep <= opt.time))
       throw UsageError{"--update must be in [0.001 s, --time]"};

@@ -148,6 +148,8 @@ int main(int argc, char** argv) {
                             json = "forest_dubins.json", saveScenario;
   double time = 1.0, size = 100, rho = 5;
   int trees = 150, intervals = 16;
+  std::string precision = "double";
+  std::vector<std::string> params;
   std::uint64_t seed = 1;
   bool quiet = false;
   po::options_description desc(
@@ -165,6 +167,11 @@ int main(int argc, char** argv) {
       ("backend", po::value(&backend)->default_value(backend), "auto | cuda | parallel | serial")
       ("time", po::value(&time)->default_value(time), "planning time [s]")
       ("intervals,n", po::value(&intervals)->default_value(intervals), "collocation intervals per edge")
+      ("precision", po::value(&precision)->default_value(precision), "the solver's arithmetic: double | float")
+      ("param", po::value(&params)->composing(),
+       "NAME=VALUE: set a parameter of the planner (repeatable), e.g. initial_samples=50; the names are "
+       "in planners/batch_prm.h and batch_rrtstar.h")
+      ("rounds", "print the planner's rounds at the end (BatchPRMstar: samples, edges, steering time)")
       ("svg", po::value(&svg)->default_value(svg), "SVG picture to write ('' for none)")
       ("json", po::value(&json)->default_value(json), "JSON result to write ('' for none)")
       ("save-scenario", po::value(&saveScenario), "also write the scenario used as JSON")
@@ -186,6 +193,7 @@ int main(int argc, char** argv) {
     if (planner != "batch-prm" && planner != "batch-rrtstar")
       throw UsageError{"unknown planner '" + planner + "' (batch-prm, batch-rrtstar)"};
     if (trees < 0) throw UsageError{"--trees must be >= 0"};
+    if (precision != "double" && precision != "float") throw UsageError{"--precision must be double or float"};
     if (!(size > 0) || !(rho > 0)) throw UsageError{"--size and --rho must be positive"};
     ompl::msg::setLogLevel(quiet ? ompl::msg::LOG_WARN : ompl::msg::LOG_INFO);
     ompl::RNG::setSeed(seed == 0 ? 1 : static_cast<std::uint_fast32_t>(seed));
@@ -223,6 +231,7 @@ int main(int argc, char** argv) {
     cfg.solve.intervals = intervals;
     cfg.solve.starts = 0;  // the analytic Dubins path as the only initial guess
     cfg.solve.dubinsWarmStart = true;
+    cfg.solve.precision = precision == "float" ? gto::Precision::kFloat : gto::Precision::kDouble;
     cfg.car = {sc.speed, sc.rho};
     cfg.forest = &sc.forest;
     cfg.margin = sc.margin;
@@ -244,6 +253,14 @@ int main(int argc, char** argv) {
       rrt = q.get();
       p = q;
     }
+    for (const std::string& kv : params) {
+      const std::size_t eq = kv.find('=');
+      if (eq == std::string::npos || eq == 0) throw UsageError{"--param wants NAME=VALUE, not '" + kv + "'"};
+      const std::string name = kv.substr(0, eq);
+      if (!p->params().hasParam(name)) throw UsageError{p->getName() + " has no parameter '" + name + "'"};
+      if (!p->params().setParam(name, kv.substr(eq + 1)))
+        throw UsageError{"cannot set " + p->getName() + "'s " + name + " to '" + kv.substr(eq + 1) + "'"};
+    }
     p->setProblemDefinition(pdef);
     p->setup();
     auto bestCost = [&] { return prm != nullptr ? prm->bestCost() : rrt->bestCost(); };
@@ -262,7 +279,8 @@ int main(int argc, char** argv) {
         std::printf("  %8.3f s  best cost %10.3f m  edges solved %8llu  certified %8llu\n", now, c,
                     static_cast<unsigned long long>(st.solved), static_cast<unsigned long long>(st.certified));
       }
-      slice = std::min(2 * slice, 0.25);
+      // Short slices until the first solution, so that its time is that of the round's end.
+      if (firstSolution >= 0) slice = std::min(2 * slice, 0.25);
     }
     const double total = secondsSince(t0);
     const gto::steer::SteerStats st = steer->stats();
@@ -289,7 +307,8 @@ int main(int argc, char** argv) {
       pts = trajectoryPoints(edges, 0.02 * sc.rho / sc.speed);
     }
     std::printf("\nsummary\n");
-    std::printf("  planner                  %s, %s backend\n", p->getName().c_str(), steer->backendName());
+    std::printf("  planner                  %s, %s backend, N = %d, %s\n", p->getName().c_str(), steer->backendName(),
+                intervals, precision.c_str());
     if (firstSolution >= 0)
       std::printf("  first solution           by %.1f ms\n", 1e3 * firstSolution);
     else
@@ -305,6 +324,15 @@ int main(int argc, char** argv) {
       std::printf("  path re-checked          %zu states, minimum clearance %.3f m (margin %.3f m): %s\n", pathStates,
                   minClear, sc.margin, minClear >= sc.margin ? "ok" : "COLLISION");
 
+    if (vm.count("rounds") && prm != nullptr) {
+      std::printf("\nrounds (BatchPRMstar)\n  %5s %7s %8s %10s %10s %10s %10s %12s\n", "round", "samples", "vertices",
+                  "candidates", "certified", "steer ms", "round ms", "best cost m");
+      std::size_t r = 0;
+      for (const gto::planners::PrmRound& rd : prm->rounds())
+        std::printf("  %5zu %7zu %8zu %10zu %10zu %10.2f %10.2f %12.3f\n", r++, rd.samples, rd.vertices, rd.candidateEdges,
+                    rd.certifiedEdges, 1e3 * rd.steerSeconds, 1e3 * rd.seconds, rd.bestCost);
+    }
+
     const std::string title = p->getName() + " on " + steer->backendName();
     if (!svg.empty()) {
       writeSvg(svg, sc, data, pts, bestCost(), title);
@@ -316,6 +344,8 @@ int main(int argc, char** argv) {
       j["planner"] = p->getName();
       j["backend"] = steer->backendName();
       j["backend_note"] = steer->backendNote();
+      j["intervals"] = intervals;
+      j["precision"] = precision;
       j["time_s"] = total;
       j["first_solution_s"] = firstSolution >= 0 ? nlohmann::json(firstSolution) : nlohmann::json();
       j["cost_m"] = std::isfinite(bestCost()) ? nlohmann::json(bestCost()) : nlohmann::json();

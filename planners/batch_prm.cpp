@@ -193,6 +193,7 @@ bool BatchPRMstar::runRound(const ob::PlannerTerminationCondition& ptc) {
   const double wanted = std::min(static_cast<double>(maxRoundSamples_),
                                  std::round(initialSamples_ * std::pow(growthFactor_, static_cast<double>(rounds_.size()))));
   const std::size_t m = static_cast<std::size_t>(std::max(1.0, wanted));
+  const Clock::time_point roundStart = Clock::now();
   std::vector<ob::State*> fresh;
   fresh.reserve(m);
   ob::State* scratch = si_->allocState();
@@ -269,6 +270,7 @@ bool BatchPRMstar::runRound(const ob::PlannerTerminationCondition& ptc) {
   round.edges = edgeCount_;
   round.bestCost = bestCost_.load();
   round.denseRejected = denseRejected_;
+  round.seconds = std::chrono::duration<double>(Clock::now() - roundStart).count();
   rounds_.push_back(round);
   roundCount_ = rounds_.size();
   OMPL_DEBUG("%s: round %zu: %zu samples, %zu candidates, %zu certified (%.3f s), best cost %g", getName().c_str(),

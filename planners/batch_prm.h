@@ -78,6 +78,7 @@ struct PrmRound {
   std::size_t denseRejected = 0;
   double bestCost = std::numeric_limits<double>::infinity();  ///< best path cost after the round [m]
   double steerSeconds = 0;         ///< wall time of the round's steer() call [s]
+  double seconds = 0;              ///< wall time of the whole round: sampling, candidates, steering, search [s]
 };
 
 /// Batch PRM* with optimized, certified, directed edges (see the file comment).
