@@ -325,12 +325,14 @@ int main(int argc, char** argv) {
                   minClear, sc.margin, minClear >= sc.margin ? "ok" : "COLLISION");
 
     if (vm.count("rounds") && prm != nullptr) {
-      std::printf("\nrounds (BatchPRMstar)\n  %5s %7s %8s %10s %10s %10s %10s %12s\n", "round", "samples", "vertices",
-                  "candidates", "certified", "steer ms", "round ms", "best cost m");
+      std::printf("\nrounds (BatchPRMstar; informed: sampled in the informed set of the cost before the round)\n"
+                  "  %5s %8s %7s %8s %10s %8s %10s %9s %9s %9s %9s %12s\n", "round", "informed", "samples", "vertices",
+                  "candidates", "pruned", "certified", "sample ms", "steer ms", "search ms", "round ms", "best cost m");
       std::size_t r = 0;
       for (const gto::planners::PrmRound& rd : prm->rounds())
-        std::printf("  %5zu %7zu %8zu %10zu %10zu %10.2f %10.2f %12.3f\n", r++, rd.samples, rd.vertices, rd.candidateEdges,
-                    rd.certifiedEdges, 1e3 * rd.steerSeconds, 1e3 * rd.seconds, rd.bestCost);
+        std::printf("  %5zu %8s %7zu %8zu %10zu %8zu %10zu %9.2f %9.2f %9.2f %9.2f %12.3f\n", r++,
+                    rd.informed ? "yes" : "no", rd.samples, rd.vertices, rd.candidateEdges, rd.pruned, rd.certifiedEdges,
+                    1e3 * rd.sampleSeconds, 1e3 * rd.steerSeconds, 1e3 * rd.searchSeconds, 1e3 * rd.seconds, rd.bestCost);
     }
 
     const std::string title = p->getName() + " on " + steer->backendName();

@@ -48,6 +48,7 @@ BatchPRMstar::BatchPRMstar(const ob::SpaceInformationPtr& si, std::shared_ptr<st
   declareParam<double>("k_factor", this, &BatchPRMstar::setKFactor, &BatchPRMstar::getKFactor, "0.1:0.1:4.");
   declareParam<double>("heuristic_factor", this, &BatchPRMstar::setHeuristicFactor,
                        &BatchPRMstar::getHeuristicFactor, "0.:0.01:0.99");
+  declareParam<bool>("informed", this, &BatchPRMstar::setInformed, &BatchPRMstar::getInformed, "0,1");
   declareParam<double>("path_step", this, &BatchPRMstar::setPathStep, &BatchPRMstar::getPathStep, "0.001:0.01:10.");
 
   // Polled by ompl::tools::Benchmark from another thread: atomics only.
@@ -107,6 +108,9 @@ void BatchPRMstar::freeRoadmap() {
   pendingIds_.clear();
   haveGoal_ = false;
   neighbors_.clear();
+  informedSampler_.reset();
+  lbFrom_.clear();
+  lbTo_.clear();
   edgeCount_ = 0;
   bestCost_ = std::numeric_limits<double>::infinity();
   bestEdges_.clear();
@@ -171,6 +175,18 @@ ob::PlannerStatus BatchPRMstar::solve(const ob::PlannerTerminationCondition& ptc
     }
   }
 
+  // The informed set depends on the starts and the goal: rebuilt when they change, and the
+  // bounds of every vertex with it.
+  if (informed_ && heuristicFactor_ > 0 &&
+      (!informedSampler_ || informedStarts_ != startIds_.size())) {
+    std::vector<steer::Pose> starts;
+    for (std::size_t id : startIds_) starts.push_back(neighbors_.pose(id));
+    informedSampler_ = std::make_unique<detail::InformedSampler>(si_, space_->rho(), std::move(starts),
+                                                                 neighbors_.pose(goalId_), heuristicFactor_);
+    informedStarts_ = startIds_.size();
+    lbFrom_.clear();
+    lbTo_.clear();
+  }
   OMPL_INFORM("%s: starting with %zu vertices and %zu edges", getName().c_str(), states_.size(), edgeCount_);
   try {
     // Cost 0 (a start in the goal) cannot improve; the objective may be satisfied earlier.
@@ -197,8 +213,10 @@ bool BatchPRMstar::runRound(const ob::PlannerTerminationCondition& ptc) {
   std::vector<ob::State*> fresh;
   fresh.reserve(m);
   ob::State* scratch = si_->allocState();
+  const double c = bestCost_.load();
+  const bool informed = informed_ && heuristicFactor_ > 0 && informedSampler_ && std::isfinite(c);
   while (fresh.size() < m && !ptc) {
-    if (sampler_->sample(scratch)) {
+    if (informed ? informedSampler_->sample(scratch, c, 64) : sampler_->sample(scratch)) {
       fresh.push_back(scratch);
       scratch = si_->allocState();
     }
@@ -208,6 +226,8 @@ bool BatchPRMstar::runRound(const ob::PlannerTerminationCondition& ptc) {
     for (ob::State* s : fresh) si_->freeState(s);
     return false;
   }
+
+  const double sampleSeconds = std::chrono::duration<double>(Clock::now() - roundStart).count();
 
   // 2. New vertices and their candidate edges by the Dubins lower bound, both directions.
   std::vector<std::size_t> freshIds = std::move(pendingIds_);
@@ -228,21 +248,39 @@ bool BatchPRMstar::runRound(const ob::PlannerTerminationCondition& ptc) {
   std::vector<std::pair<std::size_t, std::size_t>> candidates;
   std::vector<steer::PosePair> pairs;
   std::vector<detail::Neighbor> outN, inN;
-  const auto propose = [&](std::size_t from, std::size_t to) {
+  // With a path of cost c, an edge helps only if a path through it can beat c by the bound.
+  std::size_t pruned = 0;
+  if (informedSampler_) {
+    for (std::size_t v = lbFrom_.size(); v < states_.size(); ++v) {
+      const steer::Pose p = neighbors_.pose(v);
+      lbFrom_.push_back(isStart[v] ? 0.0 : informedSampler_->fromStart(p));
+      lbTo_.push_back(v == goalId_ ? 0.0 : informedSampler_->toGoal(p));
+    }
+  }
+  const auto promising = [&](std::size_t from, std::size_t to, double bound) {
+    return !informed || lbFrom_[from] + heuristicFactor_ * bound + lbTo_[to] < c;
+  };
+  const auto propose = [&](std::size_t from, std::size_t to, double bound) {
     if (!useful(from, to) || !seen.insert(detail::edgeKey(from, to)).second) return;
+    if (!promising(from, to, bound)) {
+      ++pruned;
+      return;
+    }
     candidates.emplace_back(from, to);
     pairs.push_back({neighbors_.pose(from), neighbors_.pose(to)});
   };
   for (std::size_t v : freshIds) {
     neighbors_.nearest(neighbors_.pose(v), k, k, &outN, &inN);
-    for (const detail::Neighbor& n : outN) propose(v, n.id);
-    for (const detail::Neighbor& n : inN) propose(n.id, v);
+    for (const detail::Neighbor& n : outN) propose(v, n.id, n.bound);
+    for (const detail::Neighbor& n : inN) propose(n.id, v, n.bound);
   }
 
   // 3. One batch for the whole round; certified edges join the roadmap.
   PrmRound round;
   round.samples = m;
   round.candidateEdges = pairs.size();
+  round.informed = informed;
+  round.pruned = pruned;
   const Clock::time_point t0 = Clock::now();
   std::vector<steer::SteerEdge> results = steer_->steer(pairs);
   round.steerSeconds = std::chrono::duration<double>(Clock::now() - t0).count();
@@ -262,10 +300,13 @@ bool BatchPRMstar::runRound(const ob::PlannerTerminationCondition& ptc) {
   std::vector<EdgeRef> path;
   double cost = 0;
   denseRejected_ = 0;
+  const Clock::time_point searchStart = Clock::now();
   if (searchBestPath(&path, &cost) && cost < bestCost_.load()) {
     bestCost_ = cost;
     reportPath(path, cost);
   }
+  round.searchSeconds = std::chrono::duration<double>(Clock::now() - searchStart).count();
+  round.sampleSeconds = sampleSeconds;
   round.vertices = states_.size();
   round.edges = edgeCount_;
   round.bestCost = bestCost_.load();

@@ -70,6 +70,8 @@ namespace gto::planners {
 struct PrmRound {
   std::size_t samples = 0;         ///< new states sampled this round
   std::size_t vertices = 0;        ///< roadmap vertices after the round
+  bool informed = false;           ///< samples drawn from the informed set of the best cost before the round
+  std::size_t pruned = 0;          ///< candidate edges left out by the informed bound
   std::size_t candidateEdges = 0;  ///< directed edges sent to BatchSteer (one steer() call)
   std::size_t certifiedEdges = 0;  ///< of those, certified and added
   std::size_t edges = 0;           ///< roadmap edges after the round
@@ -78,6 +80,8 @@ struct PrmRound {
   std::size_t denseRejected = 0;
   double bestCost = std::numeric_limits<double>::infinity();  ///< best path cost after the round [m]
   double steerSeconds = 0;         ///< wall time of the round's steer() call [s]
+  double sampleSeconds = 0;        ///< wall time of the sampling [s]
+  double searchSeconds = 0;        ///< wall time of the search and the dense checks of its edges [s]
   double seconds = 0;              ///< wall time of the whole round: sampling, candidates, steering, search [s]
 };
 
@@ -124,6 +128,13 @@ class BatchPRMstar : public ompl::base::Planner {
   void setHeuristicFactor(double f);
   /// A*'s heuristic factor.
   double getHeuristicFactor() const { return heuristicFactor_; }
+  /// Once a path of cost c exists, sample only the informed set of c (detail::InformedSampler:
+  /// states through which a path can beat c by the Dubins bound) and propose only candidate
+  /// edges u -> v whose bound heuristic_factor * (D(start, u) + D(u, v) + D(v, goal)) < c.
+  /// Default true; off with heuristic_factor 0, which assumes nothing of the edge costs.
+  void setInformed(bool on) { informed_ = on; }
+  /// Whether sampling and candidates are informed once a path exists.
+  bool getInformed() const { return informed_; }
   /// Spacing of the solution path's dense states [m] (> 0; default rho / 10).
   void setPathStep(double metres);
   /// Spacing of the solution path's dense states [m].
@@ -180,11 +191,15 @@ class BatchPRMstar : public ompl::base::Planner {
   double kFactor_ = 1.0;
   double heuristicFactor_ = 0.99;
   double pathStep_ = 0.1;
+  bool informed_ = true;
 
   std::vector<ompl::base::State*> states_;     ///< vertex states, by id
   std::vector<std::vector<Edge>> out_;         ///< out-edges, by tail id
   std::vector<std::size_t> startIds_;          ///< start vertices
   std::vector<std::size_t> pendingIds_;        ///< vertices whose candidate edges are still to be proposed
+  std::unique_ptr<detail::InformedSampler> informedSampler_;  ///< for the current starts and goal
+  std::vector<double> lbFrom_, lbTo_;          ///< informed bounds start -> v and v -> goal [m], by id
+  std::size_t informedStarts_ = 0;             ///< starts the informed sampler was made for
   std::size_t goalId_ = 0;                     ///< goal vertex (valid when haveGoal_)
   bool haveGoal_ = false;
   detail::DubinsNeighbors neighbors_;

@@ -159,41 +159,47 @@ void DubinsNeighbors::nearest(const steer::Pose& q, std::size_t kOut, std::size_
   if (poses_.empty()) return;
   query_ = q;
   std::vector<Neighbor> outAll, inAll;
-  // Bounds of both directions for every id in scratch_; equal poses left out.
-  const auto evaluate = [&](const std::vector<std::size_t>& ids) {
+  // Bounds of both directions for the ids in scratch_ within Euclidean distance rOut (out) or
+  // rIn (in) of q (the Dubins length is at least the Euclidean distance, so no other id can
+  // be below the radius); equal poses left out.
+  const auto evaluate = [&](const std::vector<std::size_t>& ids, double rOut, double rIn) {
     outAll.clear();
     inAll.clear();
     for (std::size_t id : ids) {
       const steer::Pose& p = poses_[id];
       if (steer::sameDubinsPose(q, p, rho_)) continue;
-      if (kOut > 0) outAll.push_back({id, bound(q, p)});
-      if (kIn > 0) inAll.push_back({id, bound(p, q)});
+      const double e = std::hypot(p[0] - q[0], p[1] - q[1]);
+      if (kOut > 0 && e <= rOut) outAll.push_back({id, bound(q, p)});
+      if (kIn > 0 && e <= rIn) inAll.push_back({id, bound(p, q)});
     }
   };
-  // 1. The Euclidean-nearest (one more for the query's own pose when it is a vertex).
+  // 1. The Euclidean-nearest, several times k: vertices behind the query or facing away are
+  // Dubins-far (up to about 2 pi rho) even when close, so more candidates give a k-th bound,
+  // and so a radius for step 2, nearer the true one (one more for the query's own pose).
+  const double inf = std::numeric_limits<double>::infinity();
   const std::size_t k = std::max(kOut, kIn);
-  gnat_.nearestK(kQuery, std::min(k + 1, poses_.size()), scratch_);
-  evaluate(scratch_);
+  gnat_.nearestK(kQuery, std::min(4 * k + 1, poses_.size()), scratch_);
+  evaluate(scratch_, inf, inf);
   if (scratch_.size() < poses_.size()) {
     // 2. The k-th bound of each direction is at least the true k-th; a vertex below it has a
     // Euclidean distance below it too. Without k candidates in a direction, all are needed.
-    double radius = std::numeric_limits<double>::infinity();
+    double rOut = inf, rIn = inf;
     if (outAll.size() >= kOut && inAll.size() >= kIn) {
-      radius = 0;
       if (kOut > 0) {
         keepSmallest(&outAll, kOut);
-        radius = std::max(radius, outAll.back().bound);
+        rOut = outAll.back().bound;
       }
       if (kIn > 0) {
         keepSmallest(&inAll, kIn);
-        radius = std::max(radius, inAll.back().bound);
+        rIn = inAll.back().bound;
       }
     }
+    const double radius = std::max(kOut > 0 ? rOut : 0.0, kIn > 0 ? rIn : 0.0);
     if (std::isfinite(radius))
       gnat_.nearestR(kQuery, radius, scratch_);
     else
       gnat_.list(scratch_);
-    evaluate(scratch_);
+    evaluate(scratch_, rOut, rIn);
   }
   if (out != nullptr && kOut > 0) {
     keepSmallest(&outAll, kOut);
@@ -314,4 +320,99 @@ bool OptimizedPath::check() const {
 }  // namespace gto::planners
 
 namespace gto::planners::detail {
+}  // namespace gto::planners::detail
+
+namespace gto::planners::detail {
+
+InformedSampler::InformedSampler(const ob::SpaceInformationPtr& si, double rho, std::vector<steer::Pose> starts,
+                                 steer::Pose goal, double factor)
+    : si_(si),
+      space_(si->getStateSpace()->as<steer::DubinsCarSpace>()),
+      rho_(rho),
+      factor_(factor),
+      starts_(std::move(starts)),
+      goal_(goal) {
+  if (!(factor > 0 && factor <= 1)) throw std::invalid_argument("InformedSampler: factor must be in (0, 1]");
+  if (starts_.empty()) throw std::invalid_argument("InformedSampler: no start pose");
+  const ob::RealVectorBounds& b = space_->getBounds();
+  xmin_ = b.low[0];
+  xmax_ = b.high[0];
+  ymin_ = b.low[1];
+  ymax_ = b.high[1];
+}
+
+double InformedSampler::fromStart(const steer::Pose& p) const {
+  double best = std::numeric_limits<double>::infinity();
+  for (const steer::Pose& s : starts_) {
+    const DubinsPath<double> d = steer::analyticDubinsPath(s, p, rho_);
+    if (d.valid) best = std::min(best, d.length());
+  }
+  return factor_ * best;
+}
+
+double InformedSampler::toGoal(const steer::Pose& p) const {
+  const DubinsPath<double> d = steer::analyticDubinsPath(p, goal_, rho_);
+  return d.valid ? factor_ * d.length() : std::numeric_limits<double>::infinity();
+}
+
+double InformedSampler::bound(const steer::Pose& p) const { return fromStart(p) + toGoal(p); }
+
+bool InformedSampler::sample(ob::State* state, double c, std::size_t maxTries) {
+  // Positions: within Euclidean sum sumDist of a start's and the goal's positions.
+  const double sumDist = c / factor_;
+  const auto inEllipse = [&](const steer::Pose& s, double x, double y) {
+    return std::hypot(x - s[0], y - s[1]) + std::hypot(x - goal_[0], y - goal_[1]) < sumDist;
+  };
+  std::vector<double> areas(starts_.size(), 0.0);
+  double ellipseArea = 0;
+  for (std::size_t i = 0; i < starts_.size(); ++i) {
+    const double d = std::hypot(goal_[0] - starts_[i][0], goal_[1] - starts_[i][1]);
+    if (sumDist > d) {
+      const double a = sumDist / 2, b = std::sqrt(a * a - d * d / 4);
+      areas[i] = M_PI * a * b;
+      ellipseArea += areas[i];
+    }
+  }
+  const double boxArea = (xmax_ - xmin_) * (ymax_ - ymin_);
+  const bool fromBox = !(ellipseArea < boxArea);  // also when c is infinite
+  for (std::size_t t = 0; t < maxTries; ++t) {
+    ++draws_;
+    double x, y;
+    if (fromBox) {
+      x = rng_.uniformReal(xmin_, xmax_);
+      y = rng_.uniformReal(ymin_, ymax_);
+    } else {
+      if (!(ellipseArea > 0)) return false;  // c at or below every start's distance to the goal
+      // An ellipse in proportion to its area, a uniform point in it (unit disc, scaled, turned).
+      double pick = rng_.uniformReal(0, ellipseArea);
+      std::size_t i = 0;
+      while (i + 1 < starts_.size() && (areas[i] == 0 || pick >= areas[i])) {
+        pick -= areas[i];
+        ++i;
+      }
+      const steer::Pose& s = starts_[i];
+      const double d = std::hypot(goal_[0] - s[0], goal_[1] - s[1]);
+      const double a = sumDist / 2, b = std::sqrt(a * a - d * d / 4);
+      const double r = std::sqrt(rng_.uniform01()), phi = rng_.uniformReal(-M_PI, M_PI);
+      const double u = a * r * std::cos(phi), v = b * r * std::sin(phi);
+      const double ang = std::atan2(goal_[1] - s[1], goal_[0] - s[0]);
+      x = 0.5 * (s[0] + goal_[0]) + std::cos(ang) * u - std::sin(ang) * v;
+      y = 0.5 * (s[1] + goal_[1]) + std::sin(ang) * u + std::cos(ang) * v;
+      if (x < xmin_ || x > xmax_ || y < ymin_ || y > ymax_) continue;
+      if (starts_.size() > 1) {
+        std::size_t holding = 0;
+        for (const steer::Pose& q : starts_) holding += inEllipse(q, x, y) ? 1 : 0;
+        if (holding > 1 && rng_.uniform01() * static_cast<double>(holding) >= 1.0) continue;
+      }
+    }
+    const steer::Pose p{x, y, rng_.uniformReal(-M_PI, M_PI)};
+    if (!(bound(p) < c)) continue;
+    steer::setSe2Pose(*space_, state, p);
+    if (!si_->satisfiesBounds(state) || !si_->isValid(state)) continue;
+    ++accepted_;
+    return true;
+  }
+  return false;
+}
+
 }  // namespace gto::planners::detail

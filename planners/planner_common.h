@@ -19,6 +19,7 @@
 #include <ompl/base/SpaceInformation.h>
 #include <ompl/datastructures/NearestNeighborsGNAT.h>
 #include <ompl/geometric/PathGeometric.h>
+#include <ompl/util/RandomNumbers.h>
 
 #include "gto/colloc/edge.h"
 #include "gto/steer/batch_steer.h"
@@ -113,6 +114,48 @@ class DubinsNeighbors {
   steer::Pose query_{};
   ompl::NearestNeighborsGNAT<std::size_t> gnat_;
   std::vector<std::size_t> scratch_;
+};
+
+/// Uniform samples of the informed set of a cost c: the valid states x with
+/// factor * (min over starts s of D(s, x) + D(x, g)) < c, D the analytic Dubins length. Any
+/// state on a path cheaper than c lies in it when every edge costs at least factor times its
+/// Dubins length (the same assumption as the planners' A* heuristic), so sampling only there
+/// loses no better path (Gammell et al., "Informed RRT*", IROS 2014; "Batch Informed Trees",
+/// ICRA 2015, with the Dubins length for the Euclidean one). Positions are drawn uniformly in
+/// the Euclidean ellipses with the same foci and sum c / factor (Euclidean <= Dubins, so they
+/// contain the set), or in the space's bounds when that is the smaller region; headings
+/// uniformly; then rejected by the Dubins test and by si's bounds and validity checker. With
+/// several starts an ellipse is chosen in proportion to its area and a point kept with
+/// probability 1 / (the number of ellipses holding it), which keeps the union uniform.
+class InformedSampler {
+ public:
+  /// Samples states of si (a DubinsCarSpace with 2-D bounds) for these start and goal poses;
+  /// factor in (0, 1].
+  InformedSampler(const ompl::base::SpaceInformationPtr& si, double rho, std::vector<steer::Pose> starts,
+                  steer::Pose goal, double factor);
+  /// Lower bound on the cost of any path through pose p: factor * (min_s D(s, p) + D(p, g)).
+  double bound(const steer::Pose& p) const;
+  /// Lower bound from the nearest start to p: factor * min_s D(s, p).
+  double fromStart(const steer::Pose& p) const;
+  /// Lower bound from p to the goal: factor * D(p, g).
+  double toGoal(const steer::Pose& p) const;
+  /// Writes a uniform sample of the informed set of cost c into state; false after maxTries
+  /// rejected draws (the set may be empty, e.g. c below the bound of every state).
+  bool sample(ompl::base::State* state, double c, std::size_t maxTries);
+  /// Draws made and draws accepted so far (for the planners' statistics).
+  std::size_t draws() const { return draws_; }
+  /// Accepted samples so far.
+  std::size_t accepted() const { return accepted_; }
+
+ private:
+  ompl::base::SpaceInformationPtr si_;
+  const steer::DubinsCarSpace* space_;
+  double rho_, factor_;
+  std::vector<steer::Pose> starts_;
+  steer::Pose goal_;
+  double xmin_, xmax_, ymin_, ymax_;
+  ompl::RNG rng_;
+  std::size_t draws_ = 0, accepted_ = 0;
 };
 
 /// The times 0, dt, 2 dt, ..., t_f of a trajectory's dense states (t_f always included).

@@ -559,8 +559,10 @@ TEST(BatchPlanners, ParametersRoundTripThroughParams) {
   gto::planners::BatchPRMstar prm(p.si, p.steer);
   std::vector<std::string> names;
   prm.params().getParamNames(names);
-  EXPECT_EQ(names, (std::vector<std::string>{"growth_factor", "heuristic_factor", "initial_samples", "k_factor",
-                                             "max_round_samples", "path_step"}));
+  EXPECT_EQ(names, (std::vector<std::string>{"growth_factor", "heuristic_factor", "informed", "initial_samples",
+                                             "k_factor", "max_round_samples", "path_step"}));
+  expectRoundTrip(prm, "informed", "0");
+  EXPECT_FALSE(prm.getInformed());
   expectRoundTrip(prm, "initial_samples", "17");
   expectRoundTrip(prm, "growth_factor", "1.5");
   expectRoundTrip(prm, "max_round_samples", "333");
@@ -762,3 +764,101 @@ TEST(BatchPlanners, RunInOmplBenchmark) {
 }
 
 }  // namespace
+
+namespace {
+
+/// Means of statistics of informed samples that a non-uniform sampler would shift: position,
+/// heading (cos, sin), the Euclidean sum of distances to the first start and the goal (radial
+/// bias inside an ellipse), and the share of samples inside every start's ellipse (overlap
+/// weighting with several starts).
+struct SampleStats {
+  std::array<double, 6> mean{}, var{};
+};
+
+SampleStats sampleStats(const std::vector<Pose>& samples, const std::vector<Pose>& starts, const Pose& goal, double sum) {
+  SampleStats st;
+  const double n = static_cast<double>(samples.size());
+  for (const Pose& p : samples) {
+    const auto d = [&](const Pose& a) { return std::hypot(p[0] - a[0], p[1] - a[1]); };
+    bool inAll = true;
+    for (const Pose& s : starts) inAll = inAll && d(s) + d(goal) < sum;
+    const std::array<double, 6> v{p[0], p[1], std::cos(p[2]), std::sin(p[2]), d(starts[0]) + d(goal), inAll ? 1.0 : 0.0};
+    for (int i = 0; i < 6; ++i) {
+      st.mean[i] += v[i] / n;
+      st.var[i] += v[i] * v[i] / n;
+    }
+  }
+  for (int i = 0; i < 6; ++i) st.var[i] -= st.mean[i] * st.mean[i];
+  return st;
+}
+
+/// The informed sampler against brute-force rejection from the whole space (seeded): every
+/// sample in the set and valid, and the same distribution (means within 5 standard errors).
+void expectInformedUniform(const std::vector<Pose>& starts, double costFactor) {
+  Problem p;
+  const double factor = 0.99;
+  gto::planners::detail::InformedSampler sampler(p.si, kRho, starts, kGoal, factor);
+  const double c = costFactor * sampler.bound(starts[0]) / factor;  // bound(start) = factor * D(start, goal)
+  // The ellipses must be smaller than the space, or the sampler draws from the whole space.
+  double area = 0;
+  for (const Pose& s : starts) {
+    const double a = c / factor / 2, d = std::hypot(kGoal[0] - s[0], kGoal[1] - s[1]) / 2;
+    area += M_PI * a * std::sqrt(a * a - d * d);
+  }
+  ASSERT_LT(area, 40.0 * 40.0);
+  const auto lb = [&](const Pose& q) {
+    double from = std::numeric_limits<double>::infinity();
+    for (const Pose& s : starts) from = std::min(from, gto::steer::analyticDubinsPath(s, q, kRho).length());
+    return factor * (from + gto::steer::analyticDubinsPath(q, kGoal, kRho).length());
+  };
+  constexpr std::size_t kSamples = 6000;
+  std::vector<Pose> informed, brute;
+  ob::ScopedState<> st(p.si);
+  while (informed.size() < kSamples) {
+    ASSERT_TRUE(sampler.sample(st.get(), c, 100000));
+    const Pose q = DubinsCarSpace::pose(st.get());
+    ASSERT_LT(lb(q), c);
+    ASSERT_TRUE(p.valid(q));
+    ASSERT_TRUE(p.si->satisfiesBounds(st.get()));
+    informed.push_back(q);
+  }
+  std::mt19937_64 rng(20261215);
+  std::uniform_real_distribution<double> ux(0, 40), uth(-M_PI, M_PI);
+  while (brute.size() < kSamples) {
+    const Pose q{ux(rng), ux(rng), uth(rng)};
+    if (lb(q) < c && p.valid(q)) brute.push_back(q);
+  }
+  const SampleStats a = sampleStats(informed, starts, kGoal, c / factor),
+                    b = sampleStats(brute, starts, kGoal, c / factor);
+  const char* names[6] = {"x", "y", "cos theta", "sin theta", "focal sum", "in every ellipse"};
+  for (int i = 0; i < 6; ++i) {
+    const double se = std::sqrt((a.var[i] + b.var[i]) / static_cast<double>(kSamples));
+    EXPECT_LT(std::abs(a.mean[i] - b.mean[i]), 5 * se + 1e-12) << names[i] << ": " << a.mean[i] << " vs " << b.mean[i];
+  }
+  EXPECT_GE(sampler.draws(), sampler.accepted());
+  EXPECT_EQ(sampler.accepted(), kSamples);
+}
+
+}  // namespace
+
+TEST(InformedSampler, UniformOverTheInformedSetOfOneStart) { expectInformedUniform({kStart}, 1.05); }
+
+TEST(InformedSampler, UniformOverTheUnionOfSeveralStarts) {
+  // Two starts a few metres apart: their ellipses overlap over most of their area.
+  expectInformedUniform({kStart, Pose{kStart[0] + 4, kStart[1] - 3, kStart[2] + 0.5}}, 1.08);
+}
+
+TEST(InformedSampler, LargeCostSamplesTheWholeSpaceAndTinyCostNothing) {
+  Problem p;
+  gto::planners::detail::InformedSampler sampler(p.si, kRho, {kStart}, kGoal, 0.99);
+  ob::ScopedState<> st(p.si);
+  // Infinite cost: the whole space (every valid state qualifies).
+  for (int i = 0; i < 200; ++i) {
+    ASSERT_TRUE(sampler.sample(st.get(), std::numeric_limits<double>::infinity(), 10000));
+    EXPECT_TRUE(p.valid(DubinsCarSpace::pose(st.get())));
+  }
+  // Below the start's own bound: the set is empty, and sample() gives up after its tries.
+  EXPECT_FALSE(sampler.sample(st.get(), 0.5 * sampler.bound(kStart), 1000));
+  EXPECT_THROW(gto::planners::detail::InformedSampler(p.si, kRho, {}, kGoal, 0.99), std::invalid_argument);
+  EXPECT_THROW(gto::planners::detail::InformedSampler(p.si, kRho, {kStart}, kGoal, 0.0), std::invalid_argument);
+}
