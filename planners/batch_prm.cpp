@@ -247,7 +247,6 @@ bool BatchPRMstar::runRound(const ob::PlannerTerminationCondition& ptc) {
   std::unordered_set<std::uint64_t> seen;
   std::vector<std::pair<std::size_t, std::size_t>> candidates;
   std::vector<steer::PosePair> pairs;
-  std::vector<detail::Neighbor> outN, inN;
   // With a path of cost c, an edge helps only if a path through it can beat c by the bound.
   std::size_t pruned = 0;
   if (informedSampler_) {
@@ -269,10 +268,15 @@ bool BatchPRMstar::runRound(const ob::PlannerTerminationCondition& ptc) {
     candidates.emplace_back(from, to);
     pairs.push_back({neighbors_.pose(from), neighbors_.pose(to)});
   };
-  for (std::size_t v : freshIds) {
-    neighbors_.nearest(neighbors_.pose(v), k, k, &outN, &inN);
-    for (const detail::Neighbor& n : outN) propose(v, n.id, n.bound);
-    for (const detail::Neighbor& n : inN) propose(n.id, v, n.bound);
+  // The searches only read the neighbour grid: all cores at once, proposed in order after.
+  std::vector<std::vector<detail::Neighbor>> outs(freshIds.size()), ins(freshIds.size());
+  detail::parallelFor(freshIds.size(), [&](std::size_t i) {
+    neighbors_.nearest(neighbors_.pose(freshIds[i]), k, k, &outs[i], &ins[i]);
+  });
+  for (std::size_t i = 0; i < freshIds.size(); ++i) {
+    const std::size_t v = freshIds[i];
+    for (const detail::Neighbor& n : outs[i]) propose(v, n.id, n.bound);
+    for (const detail::Neighbor& n : ins[i]) propose(n.id, v, n.bound);
   }
 
   // 3. One batch for the whole round; certified edges join the roadmap.

@@ -14,9 +14,10 @@
 /// the roadmap from the start states to the goal state, and the best path so far is kept:
 /// the roadmap only grows, so the best cost never increases from round to round.
 ///
-/// Candidates are exact k-nearest by the Dubins length (detail::DubinsNeighbors: a GNAT over
-/// positions filters, since the Dubins length is not a metric). Edges into a start or out of
-/// the goal are never proposed: no shortest path uses them.
+/// Candidates are exact k-nearest by the Dubins length (detail::DubinsNeighbors: a grid over
+/// positions filters, since the Dubins length is not a metric), searched for the round's new
+/// vertices on all cores at once. Edges into a start or out of the goal are never proposed:
+/// no shortest path uses them.
 ///
 /// The A* heuristic is heuristic_factor times the analytic Dubins length to the goal. The
 /// Dubins length is the shortest path of the continuous car, and it obeys the triangle

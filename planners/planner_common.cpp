@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
+#include <thread>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
@@ -110,26 +112,45 @@ ob::OptimizationObjectivePtr pathLengthObjective(const std::string& planner, con
 
 // ---- DubinsNeighbors --------------------------------------------------------------------------
 
-DubinsNeighbors::DubinsNeighbors(double rho) : rho_(rho) {
-  gnat_.setDistanceFunction([this](const std::size_t& a, const std::size_t& b) { return euclid(a, b); });
-}
+DubinsNeighbors::DubinsNeighbors(double rho) : rho_(rho), cell_(rho) {}
 
 void DubinsNeighbors::clear() {
-  gnat_.clear();
   poses_.clear();
+  cells_.clear();
+  iMin_ = jMin_ = 0;
+  iMax_ = jMax_ = -1;
+}
+
+int DubinsNeighbors::cellOf(double v) const {
+  // Clamped so that a far-off (but finite) pose cannot overflow the cell index.
+  const double c = std::floor(v / cell_);
+  return static_cast<int>(std::max(-1e9, std::min(1e9, c)));
+}
+
+std::uint64_t DubinsNeighbors::cellKey(int i, int j) {
+  return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(i)) << 32) | static_cast<std::uint32_t>(j);
+}
+
+void DubinsNeighbors::appendCell(int i, int j, std::vector<std::size_t>* ids) const {
+  const auto it = cells_.find(cellKey(i, j));
+  if (it != cells_.end()) ids->insert(ids->end(), it->second.begin(), it->second.end());
 }
 
 std::size_t DubinsNeighbors::add(const steer::Pose& p) {
   poses_.push_back(p);
   const std::size_t id = poses_.size() - 1;
-  gnat_.add(id);
+  const int i = cellOf(p[0]), j = cellOf(p[1]);
+  cells_[cellKey(i, j)].push_back(id);
+  if (iMax_ < iMin_) {
+    iMin_ = iMax_ = i;
+    jMin_ = jMax_ = j;
+  } else {
+    iMin_ = std::min(iMin_, i);
+    iMax_ = std::max(iMax_, i);
+    jMin_ = std::min(jMin_, j);
+    jMax_ = std::max(jMax_, j);
+  }
   return id;
-}
-
-double DubinsNeighbors::euclid(std::size_t a, std::size_t b) const {
-  const steer::Pose& pa = a == kQuery ? query_ : poses_[a];
-  const steer::Pose& pb = b == kQuery ? query_ : poses_[b];
-  return std::hypot(pb[0] - pa[0], pb[1] - pa[1]);
 }
 
 double DubinsNeighbors::bound(const steer::Pose& a, const steer::Pose& b) const {
@@ -152,17 +173,17 @@ void keepSmallest(std::vector<Neighbor>* v, std::size_t k) {
 }  // namespace
 
 void DubinsNeighbors::nearest(const steer::Pose& q, std::size_t kOut, std::size_t kIn, std::vector<Neighbor>* out,
-                              std::vector<Neighbor>* in) {
+                              std::vector<Neighbor>* in) const {
   if (out != nullptr) out->clear();
   if (in != nullptr) in->clear();
   if (kOut == 0 && kIn == 0) return;
   if (poses_.empty()) return;
-  query_ = q;
   std::vector<Neighbor> outAll, inAll;
-  // Bounds of both directions for the ids in scratch_ within Euclidean distance rOut (out) or
-  // rIn (in) of q (the Dubins length is at least the Euclidean distance, so no other id can
-  // be below the radius); equal poses left out.
-  const auto evaluate = [&](const std::vector<std::size_t>& ids, double rOut, double rIn) {
+  std::vector<std::size_t> ids;
+  // Bounds of both directions for the ids within Euclidean distance rOut (out) or rIn (in) of
+  // q (the Dubins length is at least the Euclidean distance, so no other id can be below the
+  // radius); equal poses left out.
+  const auto evaluate = [&](double rOut, double rIn) {
     outAll.clear();
     inAll.clear();
     for (std::size_t id : ids) {
@@ -173,14 +194,52 @@ void DubinsNeighbors::nearest(const steer::Pose& q, std::size_t kOut, std::size_
       if (kIn > 0 && e <= rIn) inAll.push_back({id, bound(p, q)});
     }
   };
-  // 1. The Euclidean-nearest, several times k: vertices behind the query or facing away are
-  // Dubins-far (up to about 2 pi rho) even when close, so more candidates give a k-th bound,
-  // and so a radius for step 2, nearer the true one (one more for the query's own pose).
+  const int ci = cellOf(q[0]), cj = cellOf(q[1]);
+  // Rings of cells around q's up to Chebyshev distance r; the whole occupied range once r
+  // reaches it.
+  const auto coversAll = [&](int r) {
+    return ci - r <= iMin_ && ci + r >= iMax_ && cj - r <= jMin_ && cj + r >= jMax_;
+  };
+  const auto appendRing = [&](int r) {
+    if (r == 0) {
+      appendCell(ci, cj, &ids);
+      return;
+    }
+    for (int i = ci - r; i <= ci + r; ++i) {
+      appendCell(i, cj - r, &ids);
+      appendCell(i, cj + r, &ids);
+    }
+    for (int j = cj - r + 1; j <= cj + r - 1; ++j) {
+      appendCell(ci - r, j, &ids);
+      appendCell(ci + r, j, &ids);
+    }
+  };
+  // 1. Candidates: rings until they hold 4k + 1 poses (vertices behind the query or facing
+  // away are Dubins-far, up to about 2 pi rho, even when close: more candidates give a k-th
+  // bound nearer the true one; one more for the query's own pose).
   const double inf = std::numeric_limits<double>::infinity();
-  const std::size_t k = std::max(kOut, kIn);
-  gnat_.nearestK(kQuery, std::min(4 * k + 1, poses_.size()), scratch_);
-  evaluate(scratch_, inf, inf);
-  if (scratch_.size() < poses_.size()) {
+  const std::size_t k = std::max(kOut, kIn), want = std::min(4 * k + 1, poses_.size());
+  // Past as many cells as poses, a scan of all poses is cheaper (sparse, far-flung poses).
+  const auto allIds = [&] {
+    ids.resize(poses_.size());
+    for (std::size_t i = 0; i < ids.size(); ++i) ids[i] = i;
+  };
+  const double cellBudget = 4.0 * static_cast<double>(poses_.size()) + 64.0;
+  int ring = 0;
+  bool all = false;
+  for (;; ++ring) {
+    appendRing(ring);
+    if (ids.size() >= want) break;
+    if (coversAll(ring) || (2.0 * ring + 3) * (2.0 * ring + 3) > cellBudget) {
+      all = true;
+      break;
+    }
+  }
+  if (all) {  // every pose is a candidate: rank them all
+    allIds();
+    evaluate(inf, inf);
+  } else {
+    evaluate(inf, inf);
     // 2. The k-th bound of each direction is at least the true k-th; a vertex below it has a
     // Euclidean distance below it too. Without k candidates in a direction, all are needed.
     double rOut = inf, rIn = inf;
@@ -195,11 +254,18 @@ void DubinsNeighbors::nearest(const steer::Pose& q, std::size_t kOut, std::size_
       }
     }
     const double radius = std::max(kOut > 0 ? rOut : 0.0, kIn > 0 ? rIn : 0.0);
-    if (std::isfinite(radius))
-      gnat_.nearestR(kQuery, radius, scratch_);
-    else
-      gnat_.list(scratch_);
-    evaluate(scratch_, rOut, rIn);
+    ids.clear();
+    // Every occupied cell that can hold a point within radius of q, unless they are more
+    // than a scan of all poses costs.
+    const int i0 = std::max(cellOf(q[0] - radius), iMin_), i1 = std::min(cellOf(q[0] + radius), iMax_);
+    const int j0 = std::max(cellOf(q[1] - radius), jMin_), j1 = std::min(cellOf(q[1] + radius), jMax_);
+    if (std::isfinite(radius) && (i1 - i0 + 1.0) * (j1 - j0 + 1.0) <= cellBudget) {
+      for (int i = i0; i <= i1; ++i)
+        for (int j = j0; j <= j1; ++j) appendCell(i, j, &ids);
+    } else {
+      allIds();
+    }
+    evaluate(rOut, rIn);
   }
   if (out != nullptr && kOut > 0) {
     keepSmallest(&outAll, kOut);
@@ -209,6 +275,30 @@ void DubinsNeighbors::nearest(const steer::Pose& q, std::size_t kOut, std::size_
     keepSmallest(&inAll, kIn);
     *in = std::move(inAll);
   }
+}
+
+void parallelFor(std::size_t count, const std::function<void(std::size_t)>& f) {
+  const std::size_t hw = std::max(1u, std::thread::hardware_concurrency());
+  const std::size_t workers = std::min(hw, count);
+  if (workers <= 1) {
+    for (std::size_t i = 0; i < count; ++i) f(i);
+    return;
+  }
+  std::vector<std::exception_ptr> errors(workers);
+  const auto run = [&](std::size_t w) {
+    try {
+      for (std::size_t i = w * count / workers; i < (w + 1) * count / workers; ++i) f(i);
+    } catch (...) {
+      errors[w] = std::current_exception();
+    }
+  };
+  std::vector<std::thread> threads;
+  threads.reserve(workers - 1);
+  for (std::size_t w = 1; w < workers; ++w) threads.emplace_back(run, w);
+  run(0);
+  for (std::thread& t : threads) t.join();
+  for (const std::exception_ptr& e : errors)
+    if (e) std::rethrow_exception(e);
 }
 
 // ---- Dense states and solution paths ----------------------------------------------------------

@@ -7,9 +7,11 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include <ompl/base/OptimizationObjective.h>
@@ -17,7 +19,6 @@
 #include <ompl/base/PlannerStatus.h>
 #include <ompl/base/ProblemDefinition.h>
 #include <ompl/base/SpaceInformation.h>
-#include <ompl/datastructures/NearestNeighborsGNAT.h>
 #include <ompl/geometric/PathGeometric.h>
 #include <ompl/util/RandomNumbers.h>
 
@@ -73,18 +74,15 @@ struct Neighbor {
 
 /// Exact k-nearest search by the analytic Dubins length, both directions, over a growing set
 /// of poses. The Dubins length is neither symmetric nor a metric, so no metric tree can hold
-/// it; but it is at least the Euclidean distance of the positions, which is a metric. So a
-/// GNAT over positions gives the k Euclidean-nearest, whose k-th Dubins length b bounds the
-/// k-th smallest Dubins length; every vertex that can beat it lies within Euclidean radius b,
-/// and those (GNAT's nearestR) are ranked by their Dubins lengths. Not thread-safe.
+/// it; but it is at least the Euclidean distance of the positions. So the poses sit in a
+/// uniform grid of cells rho wide; the nearest cells (rings around the query's) give at least
+/// 4k candidates, whose k-th Dubins length b bounds the k-th smallest; every vertex that can
+/// beat it lies within Euclidean radius b, and those are ranked by their Dubins lengths.
+/// nearest() only reads, so several threads may query at once (not while one adds).
 class DubinsNeighbors {
  public:
   /// Search at turning radius rho [m] (> 0).
   explicit DubinsNeighbors(double rho);
-  /// Not copyable: the GNAT's distance function refers to this object.
-  DubinsNeighbors(const DubinsNeighbors&) = delete;
-  /// Not copyable: the GNAT's distance function refers to this object.
-  DubinsNeighbors& operator=(const DubinsNeighbors&) = delete;
 
   /// Forgets every pose.
   void clear();
@@ -98,23 +96,30 @@ class DubinsNeighbors {
   double bound(const steer::Pose& a, const steer::Pose& b) const;
 
   /// The kOut vertices v with the smallest bound(q, v) into *out and the kIn with the smallest
-  /// bound(v, q) into *in, each sorted by bound; poses equal to q (sameDubinsPose) are left
-  /// out, as no edge joins them. kOut = 0 or kIn = 0 skips that direction (out or in may then
-  /// be null). Fewer are returned only when there are fewer vertices.
+  /// bound(v, q) into *in, each sorted by bound (ties by id); poses equal to q (sameDubinsPose)
+  /// are left out, as no edge joins them. kOut = 0 or kIn = 0 skips that direction (out or in
+  /// may then be null). Fewer are returned only when there are fewer vertices.
   void nearest(const steer::Pose& q, std::size_t kOut, std::size_t kIn, std::vector<Neighbor>* out,
-               std::vector<Neighbor>* in);
+               std::vector<Neighbor>* in) const;
 
  private:
-  /// Id that stands for the query pose in GNAT's distance function.
-  static constexpr std::size_t kQuery = static_cast<std::size_t>(-1);
-  double euclid(std::size_t a, std::size_t b) const;
+  /// Cell of a coordinate.
+  int cellOf(double v) const;
+  /// Key of cell (i, j) in cells_.
+  static std::uint64_t cellKey(int i, int j);
+  /// Appends the ids of cell (i, j), if any, to ids.
+  void appendCell(int i, int j, std::vector<std::size_t>* ids) const;
 
-  double rho_;
+  double rho_, cell_;
   std::vector<steer::Pose> poses_;
-  steer::Pose query_{};
-  ompl::NearestNeighborsGNAT<std::size_t> gnat_;
-  std::vector<std::size_t> scratch_;
+  std::unordered_map<std::uint64_t, std::vector<std::size_t>> cells_;
+  int iMin_ = 0, iMax_ = -1, jMin_ = 0, jMax_ = -1;  ///< occupied cells' range (empty: max < min)
 };
+
+/// Runs f(i) for i in [0, count) on up to hardware_concurrency() threads (the caller's among
+/// them), in contiguous chunks; f must be safe to run concurrently for different i. The
+/// first exception thrown is rethrown after every thread has finished.
+void parallelFor(std::size_t count, const std::function<void(std::size_t)>& f);
 
 /// Uniform samples of the informed set of a cost c: the valid states x with
 /// factor * (min over starts s of D(s, x) + D(x, g)) < c, D the analytic Dubins length. Any

@@ -498,8 +498,9 @@ TEST(BatchRRTstar, HonoursTheSpaceInformationBeyondBatchSteersForest) {
 // ---- Both ----------------------------------------------------------------------------------------
 
 TEST(BatchPlanners, DubinsNeighborsAreTheExactKNearestByTheLowerBound) {
-  // The GNAT-filtered search against brute force, both directions, over clustered poses (so
-  // that Euclidean and Dubins rankings differ a lot).
+  // The grid-filtered search against brute force, both directions, over clustered poses (so
+  // that Euclidean and Dubins rankings differ a lot), with two far-flung poses (the grid's
+  // cells then outnumber the poses: the search must scan, not walk the empty cells).
   std::mt19937_64 rng(5);
   std::uniform_real_distribution<double> pos(0, 40), heading(-M_PI, M_PI), jitter(-1, 1);
   gto::planners::detail::DubinsNeighbors nn(kRho);
@@ -512,9 +513,14 @@ TEST(BatchPlanners, DubinsNeighborsAreTheExactKNearestByTheLowerBound) {
   }
   nn.add(poses[7]);  // a duplicate pose: never its own neighbour
   poses.push_back(poses[7]);
+  for (const Pose& far : {Pose{1e6, -3e5, 1.0}, Pose{-2e5, 7e5, -2.0}}) {
+    nn.add(far);
+    poses.push_back(far);
+  }
   std::vector<gto::planners::detail::Neighbor> out, in;
   for (int q = 0; q < 60; ++q) {
-    const Pose query = q % 3 == 0 ? poses[static_cast<std::size_t>(q)] : Pose{pos(rng), pos(rng), heading(rng)};
+    Pose query = q % 3 == 0 ? poses[static_cast<std::size_t>(q)] : Pose{pos(rng), pos(rng), heading(rng)};
+    if (q >= 58) query = poses[poses.size() - 1 - static_cast<std::size_t>(q - 58)];  // from a far-flung pose
     const std::size_t k = 1 + static_cast<std::size_t>(q % 12);
     nn.nearest(query, k, k + 2, &out, &in);
     std::vector<double> bruteOut, bruteIn;
@@ -551,6 +557,31 @@ void expectRefused(ob::Planner& planner, const std::string& name, const std::str
   EXPECT_FALSE(planner.params().setParam(name, bad)) << name << " = " << bad;
   ASSERT_TRUE(planner.params().getParam(name, after));
   EXPECT_EQ(after, before) << name << " = " << bad;
+}
+
+TEST(BatchPlanners, DubinsNeighborsAnswerConcurrentQueriesAsSerialOnes) {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> pos(0, 100), heading(-M_PI, M_PI);
+  gto::planners::detail::DubinsNeighbors nn(5.0);
+  for (int i = 0; i < 3000; ++i) nn.add({pos(rng), pos(rng), heading(rng)});
+  constexpr std::size_t kQueries = 400;
+  std::vector<Pose> queries;
+  for (std::size_t i = 0; i < kQueries; ++i) queries.push_back({pos(rng), pos(rng), heading(rng)});
+  std::vector<std::vector<gto::planners::detail::Neighbor>> serialOut(kQueries), serialIn(kQueries),
+      parOut(kQueries), parIn(kQueries);
+  for (std::size_t i = 0; i < kQueries; ++i) nn.nearest(queries[i], 20, 25, &serialOut[i], &serialIn[i]);
+  gto::planners::detail::parallelFor(kQueries, [&](std::size_t i) { nn.nearest(queries[i], 20, 25, &parOut[i], &parIn[i]); });
+  for (std::size_t i = 0; i < kQueries; ++i) {
+    ASSERT_EQ(parOut[i].size(), 20u);
+    ASSERT_EQ(parIn[i].size(), 25u);
+    for (std::size_t j = 0; j < 20; ++j) EXPECT_EQ(parOut[i][j].id, serialOut[i][j].id) << i << " out " << j;
+    for (std::size_t j = 0; j < 25; ++j) EXPECT_EQ(parIn[i][j].id, serialIn[i][j].id) << i << " in " << j;
+  }
+  // parallelFor passes the first exception on, after all threads finished.
+  EXPECT_THROW(gto::planners::detail::parallelFor(100, [](std::size_t i) {
+                 if (i == 37) throw std::runtime_error("item 37");
+               }),
+               std::runtime_error);
 }
 
 TEST(BatchPlanners, ParametersRoundTripThroughParams) {
