@@ -259,13 +259,22 @@ bool BatchRRTstar::runRound(const ob::PlannerTerminationCondition& ptc) {
     Tentative t;
     t.state = x;
     t.pose = px;
-    neighbors_.nearest(px, 0, kIn, nullptr, &near);
-    for (const detail::Neighbor& n : near) t.parents.push_back(n.id);
-    if (std::find(t.parents.begin(), t.parents.end(), from) == t.parents.end()) t.parents.push_back(from);
+    t.parents.push_back(from);  // the nearest node; the others are searched below
     tentative.push_back(std::move(t));
   }
   si_->freeState(sample);
   round.tentative = tentative.size();
+  // Parent candidates: the kIn nearest nodes into each extension, searched on all cores (the
+  // tree is not changed until the batch returns), then the nearest node if not among them.
+  detail::parallelFor(tentative.size(), [&](std::size_t i) {
+    Tentative& t = tentative[i];
+    const std::size_t from = t.parents.front();
+    std::vector<detail::Neighbor> in;
+    neighbors_.nearest(t.pose, 0, kIn, nullptr, &in);
+    t.parents.clear();
+    for (const detail::Neighbor& n : in) t.parents.push_back(n.id);
+    if (std::find(t.parents.begin(), t.parents.end(), from) == t.parents.end()) t.parents.push_back(from);
+  });
 
   // 2. One batch: parent candidates and goal connections.
   std::vector<steer::PosePair> pairs;
@@ -333,9 +342,13 @@ bool BatchRRTstar::runRound(const ob::PlannerTerminationCondition& ptc) {
   const std::size_t kOut = detail::kNearestCount(kFactor_, dim, nodes_.size());
   std::vector<std::pair<std::size_t, std::size_t>> rewirePairs;
   pairs.clear();
-  for (std::size_t x : added) {
-    neighbors_.nearest(neighbors_.pose(x), kOut, 0, &near, nullptr);
-    for (const detail::Neighbor& n : near) {
+  std::vector<std::vector<detail::Neighbor>> nears(added.size());
+  detail::parallelFor(added.size(), [&](std::size_t i) {
+    neighbors_.nearest(neighbors_.pose(added[i]), kOut, 0, &nears[i], nullptr);
+  });
+  for (std::size_t i = 0; i < added.size(); ++i) {
+    const std::size_t x = added[i];
+    for (const detail::Neighbor& n : nears[i]) {
       const Node& u = nodes_[n.id];
       if (u.parent == kNone || n.id == nodes_[x].parent) continue;
       if (!(nodes_[x].cost + heuristicFactor_ * n.bound < u.cost)) continue;
