@@ -325,13 +325,14 @@ int main(int argc, char** argv) {
                   minClear, sc.margin, minClear >= sc.margin ? "ok" : "COLLISION");
 
     if (vm.count("rounds") && prm != nullptr) {
-      std::printf("\nrounds (BatchPRMstar; informed: sampled in the informed set of the cost before the round)\n"
-                  "  %5s %8s %7s %8s %10s %8s %10s %9s %9s %9s %9s %12s\n", "round", "informed", "samples", "vertices",
+      std::printf("\nrounds (BatchPRMstar; informed: sampled in the informed set of the cost before the round;\n"
+                  "  path: samples drawn near the best path)\n"
+                  "  %5s %8s %7s %6s %8s %10s %8s %10s %9s %9s %9s %9s %12s\n", "round", "informed", "samples", "path", "vertices",
                   "candidates", "pruned", "certified", "sample ms", "steer ms", "search ms", "round ms", "best cost m");
       std::size_t r = 0;
       for (const gto::planners::PrmRound& rd : prm->rounds())
-        std::printf("  %5zu %8s %7zu %8zu %10zu %8zu %10zu %9.2f %9.2f %9.2f %9.2f %12.3f\n", r++,
-                    rd.informed ? "yes" : "no", rd.samples, rd.vertices, rd.candidateEdges, rd.pruned, rd.certifiedEdges,
+        std::printf("  %5zu %8s %7zu %6zu %8zu %10zu %8zu %10zu %9.2f %9.2f %9.2f %9.2f %12.3f\n", r++,
+                    rd.informed ? "yes" : "no", rd.samples, rd.pathSamples, rd.vertices, rd.candidateEdges, rd.pruned, rd.certifiedEdges,
                     1e3 * rd.sampleSeconds, 1e3 * rd.steerSeconds, 1e3 * rd.searchSeconds, 1e3 * rd.seconds, rd.bestCost);
     }
 

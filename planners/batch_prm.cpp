@@ -49,6 +49,7 @@ BatchPRMstar::BatchPRMstar(const ob::SpaceInformationPtr& si, std::shared_ptr<st
   declareParam<double>("heuristic_factor", this, &BatchPRMstar::setHeuristicFactor,
                        &BatchPRMstar::getHeuristicFactor, "0.:0.01:0.99");
   declareParam<bool>("informed", this, &BatchPRMstar::setInformed, &BatchPRMstar::getInformed, "0,1");
+  declareParam<double>("path_bias", this, &BatchPRMstar::setPathBias, &BatchPRMstar::getPathBias, "0.:0.05:0.95");
   declareParam<double>("path_step", this, &BatchPRMstar::setPathStep, &BatchPRMstar::getPathStep, "0.001:0.01:10.");
 
   // Polled by ompl::tools::Benchmark from another thread: atomics only.
@@ -88,6 +89,11 @@ void BatchPRMstar::setHeuristicFactor(double f) {
   heuristicFactor_ = f;
 }
 
+void BatchPRMstar::setPathBias(double share) {
+  if (!(share >= 0.0 && share < 1.0)) detail::refuseParameter(getName(), "path_bias", "in [0, 1)", share);
+  pathBias_ = share;
+}
+
 void BatchPRMstar::setPathStep(double metres) {
   if (!positiveFinite(metres)) detail::refuseParameter(getName(), "path_step", "positive and finite [m]", metres);
   pathStep_ = metres;
@@ -109,6 +115,7 @@ void BatchPRMstar::freeRoadmap() {
   haveGoal_ = false;
   neighbors_.clear();
   informedSampler_.reset();
+  pathPoses_.clear();
   lbFrom_.clear();
   lbTo_.clear();
   edgeCount_ = 0;
@@ -215,8 +222,27 @@ bool BatchPRMstar::runRound(const ob::PlannerTerminationCondition& ptc) {
   ob::State* scratch = si_->allocState();
   const double c = bestCost_.load();
   const bool informed = informed_ && heuristicFactor_ > 0 && informedSampler_ && std::isfinite(c);
+  // Near the best path: the first pathBias of the round's samples (a fixed count, so that the
+  // share does not depend on how often either kind is rejected).
+  const std::size_t nearPath =
+      std::isfinite(c) && !pathPoses_.empty() ? static_cast<std::size_t>(std::floor(pathBias_ * static_cast<double>(m))) : 0;
+  const double sigma = 0.5 * space_->rho();
+  const auto samplePath = [&](ob::State* s) {
+    const steer::Pose& o = pathPoses_[rng_.uniformInt(0, static_cast<int>(pathPoses_.size()) - 1)];
+    const steer::Pose p{o[0] + rng_.gaussian(0, sigma), o[1] + rng_.gaussian(0, sigma), o[2] + rng_.gaussian(0, 0.3)};
+    if (informed && !(informedSampler_->bound(p) < c)) return false;
+    steer::setSe2Pose(*space_, s, p);  // heading wrapped; a position out of bounds fails below
+    return si_->satisfiesBounds(s) && si_->isValid(s);
+  };
+  std::size_t pathFailures = 0, drawnNearPath = 0;  // failures in a row: past 1000, the rest of the round samples as usual
   while (fresh.size() < m && !ptc) {
-    if (informed ? informedSampler_->sample(scratch, c, 64) : sampler_->sample(scratch)) {
+    const bool nearThePath = fresh.size() < nearPath && pathFailures < 1000;
+    const bool ok = nearThePath ? samplePath(scratch)
+                    : informed  ? informedSampler_->sample(scratch, c, 64)
+                                : sampler_->sample(scratch);
+    if (nearThePath) pathFailures = ok ? 0 : pathFailures + 1;
+    if (ok && nearThePath) ++drawnNearPath;
+    if (ok) {
       fresh.push_back(scratch);
       scratch = si_->allocState();
     }
@@ -284,6 +310,7 @@ bool BatchPRMstar::runRound(const ob::PlannerTerminationCondition& ptc) {
   round.samples = m;
   round.candidateEdges = pairs.size();
   round.informed = informed;
+  round.pathSamples = drawnNearPath;
   round.pruned = pruned;
   const Clock::time_point t0 = Clock::now();
   std::vector<steer::SteerEdge> results = steer_->steer(pairs);
@@ -398,6 +425,13 @@ void BatchPRMstar::reportPath(const std::vector<EdgeRef>& path, double cost) {
     kept.push_back(e.trajectory);
   }
   bestEdges_.set(std::move(kept));
+  pathPoses_.clear();
+  const double dt = pathStep_ / space_->car().speed;
+  for (const Trajectory* t : edges)
+    for (double time : detail::denseTimes(*t, dt)) {
+      const std::array<double, 3> q = t->stateAt(time);
+      pathPoses_.push_back({q[0], q[1], q[2]});
+    }
   detail::reportSolution(this, pdef_, opt_, detail::solutionPath(si_, vertices, edges, pathStep_ / space_->car().speed),
                          vertices, cost);
 }

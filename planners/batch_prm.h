@@ -61,6 +61,7 @@
 #include <ompl/base/Planner.h>
 #include <ompl/base/StateSampler.h>
 #include <ompl/base/ValidStateSampler.h>
+#include <ompl/util/RandomNumbers.h>
 
 #include "gto/steer/batch_steer.h"
 #include "planners/planner_common.h"
@@ -72,6 +73,7 @@ struct PrmRound {
   std::size_t samples = 0;         ///< new states sampled this round
   std::size_t vertices = 0;        ///< roadmap vertices after the round
   bool informed = false;           ///< samples drawn from the informed set of the best cost before the round
+  std::size_t pathSamples = 0;     ///< of the samples, those drawn near the best path
   std::size_t pruned = 0;          ///< candidate edges left out by the informed bound
   std::size_t candidateEdges = 0;  ///< directed edges sent to BatchSteer (one steer() call)
   std::size_t certifiedEdges = 0;  ///< of those, certified and added
@@ -136,6 +138,14 @@ class BatchPRMstar : public ompl::base::Planner {
   void setInformed(bool on) { informed_ = on; }
   /// Whether sampling and candidates are informed once a path exists.
   bool getInformed() const { return informed_; }
+  /// Share of a round's samples drawn near the best path, once one exists (in [0, 1); default
+  /// 0.5): a point of the path (uniform along it) moved by a normal offset of rho / 2 in
+  /// position and 0.3 rad in heading, kept only inside the informed set (when informed) and if
+  /// valid. It refines the path's homotopy class fast; the other samples keep the roadmap
+  /// dense everywhere a better path could be, so asymptotic optimality is PRM*'s.
+  void setPathBias(double share);
+  /// Share of samples drawn near the best path.
+  double getPathBias() const { return pathBias_; }
   /// Spacing of the solution path's dense states [m] (> 0; default rho / 10).
   void setPathStep(double metres);
   /// Spacing of the solution path's dense states [m].
@@ -193,6 +203,9 @@ class BatchPRMstar : public ompl::base::Planner {
   double heuristicFactor_ = 0.99;
   double pathStep_ = 0.1;
   bool informed_ = true;
+  double pathBias_ = 0.5;
+  std::vector<steer::Pose> pathPoses_;  ///< the best path's dense states, path_step apart
+  ompl::RNG rng_;                       ///< for the path-biased samples
 
   std::vector<ompl::base::State*> states_;     ///< vertex states, by id
   std::vector<std::vector<Edge>> out_;         ///< out-edges, by tail id

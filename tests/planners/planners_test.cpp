@@ -340,6 +340,42 @@ TEST(BatchPRMstar, SolvesASmallForestWithACertifiedPathAndNonIncreasingCost) {
   RecordProperty("edges_solved", static_cast<int>(stats.solved));
 }
 
+TEST(BatchPRMstar, OnceAPathExistsRoundsSampleOnlyWhereABetterPathCanPass) {
+  gto::test::ScopedOmplLogLevel quiet(ompl::msg::LOG_WARN);
+  gto::test::reseedOmpl(kSeed);
+  Problem p;
+  auto planner = std::make_shared<gto::planners::BatchPRMstar>(p.si, p.steer);
+  planner->setInitialSamples(15);
+  planner->setProblemDefinition(p.pdef);
+  planner->setup();
+  ASSERT_EQ(planner->solve(afterRounds(*planner, 4)), ob::PlannerStatus::EXACT_SOLUTION);
+  const auto& rounds = planner->rounds();
+  ASSERT_EQ(rounds.size(), 4u);
+  ob::PlannerData data(p.si);
+  planner->getPlannerData(data);
+  // Vertex ids are PlannerData's indices: the start (0) and the goal (1) are added first.
+  ASSERT_EQ(data.numVertices(), rounds.back().vertices);
+  gto::planners::detail::InformedSampler bound(p.si, kRho, {kStart}, kGoal, planner->getHeuristicFactor());
+  std::size_t informedRounds = 0, pruned = 0;
+  for (std::size_t r = 1; r < rounds.size(); ++r) {
+    const double c = rounds[r - 1].bestCost;
+    EXPECT_EQ(rounds[r].informed, std::isfinite(c)) << "round " << r;
+    if (!rounds[r].informed) continue;
+    ++informedRounds;
+    pruned += rounds[r].pruned;
+    EXPECT_EQ(rounds[r].pathSamples, static_cast<std::size_t>(std::floor(0.5 * double(rounds[r].samples))));
+    for (std::size_t id = rounds[r - 1].vertices; id < rounds[r].vertices; ++id) {
+      const Pose q = DubinsCarSpace::pose(data.getVertex(static_cast<unsigned>(id)).getState());
+      EXPECT_LT(bound.bound(q), c) << "round " << r << ", vertex " << id;
+    }
+  }
+  EXPECT_GE(informedRounds, 2u);
+  EXPECT_GT(pruned, 0u);  // some candidates could not beat the path and were not solved
+  EXPECT_EQ(rounds[0].pathSamples, 0u);
+  const double cost = planner->bestCost();
+  EXPECT_NEAR(recheckSolution(p, *planner, planner->getPathStep()), cost, 1e-9 * cost);
+}
+
 TEST(BatchPRMstar, AContinuedSolveKeepsTheRoadmapAndClearForgetsIt) {
   gto::test::ScopedOmplLogLevel quiet(ompl::msg::LOG_WARN);
   gto::test::reseedOmpl(kSeed);
@@ -591,9 +627,13 @@ TEST(BatchPlanners, ParametersRoundTripThroughParams) {
   std::vector<std::string> names;
   prm.params().getParamNames(names);
   EXPECT_EQ(names, (std::vector<std::string>{"growth_factor", "heuristic_factor", "informed", "initial_samples",
-                                             "k_factor", "max_round_samples", "path_step"}));
+                                             "k_factor", "max_round_samples", "path_bias", "path_step"}));
   expectRoundTrip(prm, "informed", "0");
   EXPECT_FALSE(prm.getInformed());
+  expectRoundTrip(prm, "path_bias", "0.25");
+  EXPECT_EQ(prm.getPathBias(), 0.25);
+  expectRefused(prm, "path_bias", "1");
+  expectRefused(prm, "path_bias", "-0.1");
   expectRoundTrip(prm, "initial_samples", "17");
   expectRoundTrip(prm, "growth_factor", "1.5");
   expectRoundTrip(prm, "max_round_samples", "333");
