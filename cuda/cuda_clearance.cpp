@@ -3,6 +3,7 @@
 
 #include <cuda_runtime_api.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -20,7 +21,8 @@ struct CudaClearance::Impl {
   cudaStream_t stream = nullptr;
   cudaEvent_t begin = nullptr, end = nullptr;
   int trees = 0;
-  cuda::DeviceBuffer dForest;  // bounds, tx, ty, tr
+  cuda::DeviceBuffer dForest;      // bounds, then the grid's doubles (env::FlatForestData)
+  cuda::DeviceBuffer dForestInts;  // the grid's ints
   cuda::DeviceBuffer dIntervals, dFirst, dOut;
   cuda::PinnedBuffer hIntervals, hFirst, hOut;
   env::FlatForest view;  // into dForest
@@ -45,22 +47,18 @@ CudaClearance::CudaClearance(const env::Forest2D& forest, int device) : impl_(st
   GTO_CUDA_CHECK(cudaEventCreate(&m.begin));
   GTO_CUDA_CHECK(cudaEventCreate(&m.end));
   const env::FlatForestData flat = env::flatten(forest);
-  m.trees = static_cast<int>(flat.tx.size());
-  const std::size_t t = flat.tx.size();
-  std::vector<double> packed;
-  packed.reserve(4 + 3 * t);
-  packed.insert(packed.end(), flat.bounds.begin(), flat.bounds.end());
-  packed.insert(packed.end(), flat.tx.begin(), flat.tx.end());
-  packed.insert(packed.end(), flat.ty.begin(), flat.ty.end());
-  packed.insert(packed.end(), flat.tr.begin(), flat.tr.end());
-  m.dForest.reserve(packed.size() * sizeof(double));
-  GTO_CUDA_CHECK(cudaMemcpy(m.dForest.data(), packed.data(), packed.size() * sizeof(double), cudaMemcpyHostToDevice));
+  m.trees = static_cast<int>(forest.trees().size());
+  // Bounds and the grid's doubles in one buffer, its ints in another.
+  std::vector<double> reals(flat.bounds);
+  reals.insert(reals.end(), flat.reals.begin(), flat.reals.end());
+  m.dForest.reserve(reals.size() * sizeof(double));
+  GTO_CUDA_CHECK(cudaMemcpy(m.dForest.data(), reals.data(), reals.size() * sizeof(double), cudaMemcpyHostToDevice));
+  m.dForestInts.reserve(std::max<std::size_t>(flat.ints.size(), 1) * sizeof(int));
+  if (!flat.ints.empty())
+    GTO_CUDA_CHECK(
+        cudaMemcpy(m.dForestInts.data(), flat.ints.data(), flat.ints.size() * sizeof(int), cudaMemcpyHostToDevice));
   const double* d = reinterpret_cast<const double*>(m.dForest.data());
-  m.view.bounds = d;
-  m.view.tx = d + 4;
-  m.view.ty = d + 4 + t;
-  m.view.tr = d + 4 + 2 * t;
-  m.view.count = m.trees;
+  m.view = env::flatForestView(flat.shape, d, d + 4, reinterpret_cast<const int*>(m.dForestInts.data()));
 }
 
 CudaClearance::~CudaClearance() = default;

@@ -388,7 +388,7 @@ struct Options {
   int runs = 5;
   std::string backend = "auto";
   int intervals = 16;
-  std::string precision = "double";          ///< our solver's arithmetic
+  std::string precision = "float";           ///< our solver's arithmetic
   std::vector<std::string> params;           ///< NAME=VALUE for our planners
   double range = 0;
   double updateStep = 0.005;
@@ -733,7 +733,8 @@ int main(int argc, char** argv) {
        "comma-separated: batch-prm, batch-rrtstar, rrtstar, prmstar, bitstar, sst")
       ("backend", po::value(&opt.backend)->default_value(opt.backend), "our planners' steering: auto | cuda | parallel | serial")
       ("intervals,n", po::value(&opt.intervals)->default_value(opt.intervals), "collocation intervals per edge (ours)")
-      ("precision", po::value(&opt.precision)->default_value(opt.precision), "our solver's arithmetic: double | float")
+      ("precision", po::value(&opt.precision)->default_value(opt.precision), "our solver's arithmetic: float | double (float: 1e-5 relative to double in cost on the "
+       "default forest; docs/benchmarks.md)")
       ("param", po::value(&opt.params)->composing(),
        "NAME=VALUE: a parameter of our planners (repeatable), set on each of them that declares it, e.g. "
        "initial_samples=50 (names: planners/batch_prm.h, batch_rrtstar.h)")

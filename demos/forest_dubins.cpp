@@ -148,7 +148,7 @@ int main(int argc, char** argv) {
                             json = "forest_dubins.json", saveScenario;
   double time = 1.0, size = 100, rho = 5;
   int trees = 150, intervals = 16;
-  std::string precision = "double";
+  std::string precision = "float";
   std::vector<std::string> params;
   std::uint64_t seed = 1;
   bool quiet = false;
@@ -167,7 +167,8 @@ int main(int argc, char** argv) {
       ("backend", po::value(&backend)->default_value(backend), "auto | cuda | parallel | serial")
       ("time", po::value(&time)->default_value(time), "planning time [s]")
       ("intervals,n", po::value(&intervals)->default_value(intervals), "collocation intervals per edge")
-      ("precision", po::value(&precision)->default_value(precision), "the solver's arithmetic: double | float")
+      ("precision", po::value(&precision)->default_value(precision), "the solver's arithmetic: float | double (float: costs agree with double to 1e-5 relative on the "
+       "default forest, at 1.2-1.8x the speed on the GPU; docs/benchmarks.md)")
       ("param", po::value(&params)->composing(),
        "NAME=VALUE: set a parameter of the planner (repeatable), e.g. initial_samples=50; the names are "
        "in planners/batch_prm.h and batch_rrtstar.h")
@@ -327,13 +328,15 @@ int main(int argc, char** argv) {
     if (vm.count("rounds") && prm != nullptr) {
       std::printf("\nrounds (BatchPRMstar; informed: sampled in the informed set of the cost before the round;\n"
                   "  path: samples drawn near the best path)\n"
-                  "  %5s %8s %7s %6s %8s %10s %8s %10s %9s %9s %9s %9s %12s\n", "round", "informed", "samples", "path", "vertices",
-                  "candidates", "pruned", "certified", "sample ms", "steer ms", "search ms", "round ms", "best cost m");
+                  "  %5s %8s %7s %6s %8s %10s %8s %10s %9s %9s %9s %9s %9s %9s %12s\n", "round", "informed", "samples", "path",
+                  "vertices", "candidates", "pruned", "certified", "sample ms", "steer ms", "solve ms", "check ms",
+                  "search ms", "round ms", "best cost m");
       std::size_t r = 0;
       for (const gto::planners::PrmRound& rd : prm->rounds())
-        std::printf("  %5zu %8s %7zu %6zu %8zu %10zu %8zu %10zu %9.2f %9.2f %9.2f %9.2f %12.3f\n", r++,
-                    rd.informed ? "yes" : "no", rd.samples, rd.pathSamples, rd.vertices, rd.candidateEdges, rd.pruned, rd.certifiedEdges,
-                    1e3 * rd.sampleSeconds, 1e3 * rd.steerSeconds, 1e3 * rd.searchSeconds, 1e3 * rd.seconds, rd.bestCost);
+        std::printf("  %5zu %8s %7zu %6zu %8zu %10zu %8zu %10zu %9.2f %9.2f %9.2f %9.2f %9.2f %9.2f %12.3f\n", r++,
+                    rd.informed ? "yes" : "no", rd.samples, rd.pathSamples, rd.vertices, rd.candidateEdges, rd.pruned,
+                    rd.certifiedEdges, 1e3 * rd.sampleSeconds, 1e3 * rd.steerSeconds, 1e3 * rd.solveSeconds,
+                    1e3 * rd.checkSeconds, 1e3 * rd.searchSeconds, 1e3 * rd.seconds, rd.bestCost);
     }
 
     const std::string title = p->getName() + " on " + steer->backendName();

@@ -312,9 +312,13 @@ bool BatchPRMstar::runRound(const ob::PlannerTerminationCondition& ptc) {
   round.informed = informed;
   round.pathSamples = drawnNearPath;
   round.pruned = pruned;
+  const steer::SteerStats before = steer_->stats();
   const Clock::time_point t0 = Clock::now();
   std::vector<steer::SteerEdge> results = steer_->steer(pairs);
   round.steerSeconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  const steer::SteerStats after = steer_->stats();
+  round.solveSeconds = after.solveSeconds - before.solveSeconds;
+  round.checkSeconds = after.checkSeconds - before.checkSeconds;
   edgesSolved_ += pairs.size();
   for (std::size_t i = 0; i < results.size(); ++i) {
     if (!results[i].cert.certified) continue;

@@ -42,9 +42,11 @@
 ///
 /// The termination condition is checked between rounds and while sampling; a round's batch,
 /// once sent, is not interrupted, so solve() may overrun by up to one round's steering time
-/// (bounded through max_round_samples). The defaults (100 samples, doubling, at most 4096 a
-/// round) suit the CUDA backend; on the CPU (~0.3-0.4 ms an edge at N = 16 on one core) a
-/// smaller initial_samples and max_round_samples keep rounds short.
+/// (bounded through max_round_samples). The defaults (25 samples, doubling, at most 4096 a
+/// round) are for a first path soon and the best cost at 50 ms on the CUDA backend
+/// (docs/benchmarks.md: on the default forest, 25 reaches 128.7 m by 46 ms, 100 only 140.9 m);
+/// a forest whose first path needs more samples costs a few small rounds. On the CPU (~0.3-0.4
+/// ms an edge at N = 16 on one core) a smaller max_round_samples keeps rounds short.
 ///
 /// Parameter setters throw std::invalid_argument for a value outside the range stated;
 /// through params().setParam() (and so Benchmark configurations) that is a false return with
@@ -83,6 +85,9 @@ struct PrmRound {
   std::size_t denseRejected = 0;
   double bestCost = std::numeric_limits<double>::infinity();  ///< best path cost after the round [m]
   double steerSeconds = 0;         ///< wall time of the round's steer() call [s]
+  /// Of that, BatchSteer's time in the backend and in the clearance checks [s] (from its
+  /// counters: exact when no other planner shares the BatchSteer at the same time).
+  double solveSeconds = 0, checkSeconds = 0;
   double sampleSeconds = 0;        ///< wall time of the sampling [s]
   double searchSeconds = 0;        ///< wall time of the search and the dense checks of its edges [s]
   double seconds = 0;              ///< wall time of the whole round: sampling, candidates, steering, search [s]
@@ -196,7 +201,7 @@ class BatchPRMstar : public ompl::base::Planner {
   ompl::base::ValidStateSamplerPtr sampler_;
   ompl::base::OptimizationObjectivePtr opt_;
 
-  unsigned initialSamples_ = 100;
+  unsigned initialSamples_ = 25;
   double growthFactor_ = 2.0;
   unsigned maxRoundSamples_ = 4096;
   double kFactor_ = 1.0;

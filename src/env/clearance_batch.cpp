@@ -13,13 +13,50 @@ FlatForestData flatten(const Forest2D& forest) {
   FlatForestData d;
   const Rect& b = forest.bounds();
   d.bounds = {b.xmin, b.ymin, b.xmax, b.ymax};
-  for (const Tree& t : forest.trees()) {
-    d.tx.push_back(t.x);
-    d.ty.push_back(t.y);
-    d.tr.push_back(t.radius);
+  const ForestGridView g = forest.grid();
+  d.shape = g;
+  const std::size_t big = static_cast<std::size_t>(g.bigCount);
+  const std::size_t cells = g.nx > 0 && g.ny > 0 ? static_cast<std::size_t>(g.nx) * static_cast<std::size_t>(g.ny) : 0;
+  const std::size_t binned = cells > 0 ? static_cast<std::size_t>(g.binned) : 0;
+  for (const double* a : {g.bigX, g.bigY, g.bigR}) d.reals.insert(d.reals.end(), a, a + big);
+  for (const double* a : {g.cellX, g.cellY, g.cellR}) d.reals.insert(d.reals.end(), a, a + binned);
+  d.ints.insert(d.ints.end(), g.bigIndex, g.bigIndex + big);
+  if (cells > 0) d.ints.insert(d.ints.end(), g.cellStart, g.cellStart + cells + 1);
+  d.ints.insert(d.ints.end(), g.cellIndex, g.cellIndex + binned);
+  if (cells == 0) {
+    d.shape.nx = d.shape.ny = 0;
+    d.shape.binned = 0;
   }
   return d;
 }
+
+FlatForest flatForestView(const ForestGridView& shape, const double* bounds, const double* reals, const int* ints) {
+  FlatForest f;
+  f.bounds = bounds;
+  f.grid = shape;
+  ForestGridView& g = f.grid;
+  const std::size_t big = static_cast<std::size_t>(shape.bigCount);
+  const std::size_t cells = shape.nx > 0 ? static_cast<std::size_t>(shape.nx) * static_cast<std::size_t>(shape.ny) : 0;
+  g.bigX = reals;
+  g.bigY = reals + big;
+  g.bigR = reals + 2 * big;
+  g.bigIndex = ints;
+  if (cells > 0) {
+    g.cellStart = ints + big;
+    const std::size_t binned = static_cast<std::size_t>(shape.binned);
+    g.cellX = reals + 3 * big;
+    g.cellY = reals + 3 * big + binned;
+    g.cellR = reals + 3 * big + 2 * binned;
+    g.cellIndex = ints + big + cells + 1;
+  } else {
+    g.cellStart = nullptr;
+    g.cellX = g.cellY = g.cellR = nullptr;
+    g.cellIndex = nullptr;
+  }
+  return f;
+}
+
+FlatForest FlatForestData::view() const { return flatForestView(shape, bounds.data(), reals.data(), ints.data()); }
 
 void packIntervals(const Trajectory& trajectory, std::vector<PackedInterval>* out) {
   checkClearanceInput(trajectory, 0.0, 0.0);

@@ -12,6 +12,7 @@
 #include <utility>
 
 #include "gto/env/clearance.h"
+#include "gto/env/forest_grid.h"
 
 namespace gto::env {
 
@@ -60,11 +61,6 @@ GridShape makeGrid(double x0, double y0, double w, double h, std::size_t count, 
   return g;
 }
 
-/// Cell index of coordinate v along an axis of n cells, clamped into the grid.
-int cellIndex(double v, double origin, double cell, int n) {
-  const double f = std::floor((v - origin) / cell);
-  return static_cast<int>(std::clamp(f, 0.0, static_cast<double>(n - 1)));
-}
 
 }  // namespace
 
@@ -111,10 +107,13 @@ Forest2D::Forest2D(Rect bounds, std::vector<Tree> trees) : bounds_(bounds), tree
     const Tree& t = trees_[i];
     if (t.radius > bigRadius) {
       bigTrees_.push_back(static_cast<int>(i));
+      bigX_.push_back(t.x);
+      bigY_.push_back(t.y);
+      bigR_.push_back(t.radius);
       continue;
     }
     smallMaxRadius_ = std::max(smallMaxRadius_, t.radius);
-    const int c = cellIndex(t.y, gridY0_, cell_, ny_) * nx_ + cellIndex(t.x, gridX0_, cell_, nx_);
+    const int c = gridCellIndex(t.y, gridY0_, cell_, ny_) * nx_ + gridCellIndex(t.x, gridX0_, cell_, nx_);
     cellOf[i] = c;
     ++cellStart_[c + 1];
   }
@@ -135,64 +134,31 @@ Forest2D::Forest2D(Rect bounds, std::vector<Tree> trees) : bounds_(bounds), tree
   }
 }
 
+ForestGridView Forest2D::grid() const {
+  ForestGridView g;
+  g.bigX = bigX_.data();
+  g.bigY = bigY_.data();
+  g.bigR = bigR_.data();
+  g.bigIndex = bigTrees_.data();
+  g.bigCount = static_cast<int>(bigTrees_.size());
+  g.cellStart = cellStart_.data();
+  g.cellX = cellX_.data();
+  g.cellY = cellY_.data();
+  g.cellR = cellR_.data();
+  g.cellIndex = cellIndex_.data();
+  g.binned = static_cast<int>(cellX_.size());
+  g.x0 = gridX0_;
+  g.y0 = gridY0_;
+  g.cell = cell_;
+  g.nx = cellStart_.empty() ? 0 : nx_;
+  g.ny = cellStart_.empty() ? 0 : ny_;
+  g.eps = eps_;
+  g.smallMaxRadius = smallMaxRadius_;
+  return g;
+}
+
 void Forest2D::nearest(double x, double y, double upper, double* best, int* index) const {
-  *best = upper;
-  *index = -1;
-  // (d, i) is better than (best, index) if nearer, or as near with a smaller index: the same
-  // answer as a brute-force scan in index order.
-  auto consider = [&](double d, int i) {
-    if (d < *best || (d == *best && *index >= 0 && i < *index)) {
-      *best = d;
-      *index = i;
-    }
-  };
-  for (int i : bigTrees_) {
-    const Tree& t = trees_[i];
-    consider(circleSurfaceDistance(t.x, t.y, t.radius, x, y), i);
-  }
-  if (cellX_.empty()) return;
-  const int ci = cellIndex(x, gridX0_, cell_, nx_), cj = cellIndex(y, gridY0_, cell_, ny_);
-  const double tol = eps_ + 1e-12 * (std::abs(x) + std::abs(y));
-  auto visit = [&](int i, int j) {
-    const int c = j * nx_ + i;
-    for (int k = cellStart_[c]; k < cellStart_[c + 1]; ++k)
-      consider(circleSurfaceDistance(cellX_[k], cellY_[k], cellR_[k], x, y), cellIndex_[k]);
-  };
-  visit(ci, cj);
-  for (int k = 1;; ++k) {
-    // Every cell at Chebyshev distance >= k from (ci, cj) lies beyond one side of the block
-    // of cells within k - 1; only sides with grid cells beyond them count. A tree centred in
-    // such a cell is at least d away, so its surface at least d - smallMaxRadius_.
-    double d = kInf;
-    bool more = false;
-    if (ci - k >= 0) {
-      d = std::min(d, x - (gridX0_ + (ci - k + 1) * cell_));
-      more = true;
-    }
-    if (ci + k < nx_) {
-      d = std::min(d, gridX0_ + (ci + k) * cell_ - x);
-      more = true;
-    }
-    if (cj - k >= 0) {
-      d = std::min(d, y - (gridY0_ + (cj - k + 1) * cell_));
-      more = true;
-    }
-    if (cj + k < ny_) {
-      d = std::min(d, gridY0_ + (cj + k) * cell_ - y);
-      more = true;
-    }
-    if (!more || d - smallMaxRadius_ - tol > *best) return;
-    const int i0 = std::max(ci - k, 0), i1 = std::min(ci + k, nx_ - 1);
-    if (cj - k >= 0)
-      for (int i = i0; i <= i1; ++i) visit(i, cj - k);
-    if (cj + k < ny_)
-      for (int i = i0; i <= i1; ++i) visit(i, cj + k);
-    const int j0 = std::max(cj - k + 1, 0), j1 = std::min(cj + k - 1, ny_ - 1);
-    if (ci - k >= 0)
-      for (int j = j0; j <= j1; ++j) visit(ci - k, j);
-    if (ci + k < nx_)
-      for (int j = j0; j <= j1; ++j) visit(ci + k, j);
-  }
+  gridNearest(grid(), x, y, upper, best, index);
 }
 
 namespace {
@@ -310,7 +276,7 @@ Forest2D generateForest(const ForestParams& p) {
       t.y = lerp(b.ymin, b.ymax, unitFromBits(rng()));
       if (dist2(t.x, t.y, p.clearStart[0], p.clearStart[1]) < clear * clear) continue;
       if (dist2(t.x, t.y, p.clearGoal[0], p.clearGoal[1]) < clear * clear) continue;
-      const int ci = cellIndex(t.x, g.x0, g.cell, g.nx), cj = cellIndex(t.y, g.y0, g.cell, g.ny);
+      const int ci = gridCellIndex(t.x, g.x0, g.cell, g.nx), cj = gridCellIndex(t.y, g.y0, g.cell, g.ny);
       bool free = true;
       for (int j = std::max(cj - 1, 0); free && j <= std::min(cj + 1, g.ny - 1); ++j)
         for (int i = std::max(ci - 1, 0); free && i <= std::min(ci + 1, g.nx - 1); ++i)

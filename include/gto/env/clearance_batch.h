@@ -5,8 +5,9 @@
 /// Every checker returns exactly what trajectoryClearance returns, bit for bit: the host packs
 /// each interval's Bezier control points with std::cos/std::sin (as trajectoryClearance does),
 /// and the block-phased check below then does the same IEEE operations in the same order on
-/// either side (the CUDA file is compiled without FMA contraction). The block check scans the
-/// trees by brute force; its minimum is the grid's minimum (the same distances, min is exact).
+/// either side (the CUDA file is compiled without FMA contraction). The block check searches
+/// the trees with Forest2D's own grid (env/forest_grid.h), so every sample's clearance is
+/// the host's value: the same surface distances, and their minimum is exact in any order.
 #pragma once
 
 #include <cstddef>
@@ -18,6 +19,7 @@
 #include "gto/config.h"
 #include "gto/env/clearance.h"
 #include "gto/env/forest.h"
+#include "gto/env/forest_grid.h"
 #include "gto/linalg/core.h"
 #include "gto/span.h"
 
@@ -31,27 +33,29 @@ struct PackedInterval {
   double h;      ///< duration [s], > 0
 };
 
-/// A forest as flat arrays (host or device memory), for the brute-force clearance.
+/// A forest as flat arrays (host or device memory): its bounds and its grid of trees.
 struct FlatForest {
   const double* bounds = nullptr;  ///< xmin, ymin, xmax, ymax
-  const double* tx = nullptr;      ///< tree centres x [m]
-  const double* ty = nullptr;      ///< tree centres y [m]
-  const double* tr = nullptr;      ///< tree radii [m]
-  int count = 0;                   ///< number of trees
+  ForestGridView grid;             ///< the trees, as Forest2D's grid
 };
 
-/// Host copy of a forest's flat arrays (what FlatForest points into).
+/// Host copy of a forest's flat arrays (what FlatForest points into): the doubles and the
+/// ints of the grid each in one vector, in the order flatForestView() reads them.
 struct FlatForestData {
   std::vector<double> bounds;  ///< xmin, ymin, xmax, ymax
-  std::vector<double> tx;      ///< centres x
-  std::vector<double> ty;      ///< centres y
-  std::vector<double> tr;      ///< radii
+  std::vector<double> reals;   ///< big x, y, r, then binned x, y, r
+  std::vector<int> ints;       ///< big indices, cell starts, binned indices
+  ForestGridView shape;        ///< the grid's scalars and counts (its pointers unused)
   /// Views of the vectors above.
-  FlatForest view() const { return {bounds.data(), tx.data(), ty.data(), tr.data(), static_cast<int>(tx.size())}; }
+  FlatForest view() const;
 };
 
-/// The forest's trees and bounds as flat arrays.
+/// The forest's bounds and grid as flat arrays.
 FlatForestData flatten(const Forest2D& forest);
+
+/// The FlatForest of data's shape over copies of its arrays at bounds, reals and ints (host
+/// or device memory laid out as in FlatForestData).
+FlatForest flatForestView(const ForestGridView& shape, const double* bounds, const double* reals, const int* ints);
 
 /// Width of the block check's reduction: bound, smallest sample, its time, slack, samples,
 /// the interval of the smallest sample.
@@ -77,9 +81,7 @@ GTO_HD Vector<double, kClearanceReduceWidth> blockTrajectoryClearance(const Exec
       count, init, partial,
       [&](int i) {
         const PackedInterval& p = iv[i];
-        const auto clear = [&f](double x, double y) {
-          return forestClearance(f.bounds, f.tx, f.ty, f.tr, f.count, x, y);
-        };
+        const auto clear = [&f](double x, double y) { return gridForestClearance(f.bounds, f.grid, x, y); };
         const int m = intervalSubdivisions(bezierSpeedBound(p.bx, p.by, p.h), p.h, maxStep);
         const IntervalClearance<double> ic = intervalClearance(p.bx, p.by, p.h, m, clear);
         Vector<double, kClearanceReduceWidth> v;

@@ -15,6 +15,8 @@
 
 namespace gto::env {
 
+struct ForestGridView;  // env/forest_grid.h
+
 /// A tree: a disc of the plane [m].
 struct Tree {
   double x = 0;       ///< centre x [m]
@@ -51,6 +53,9 @@ class Forest2D {
   double treeClearance(double x, double y) const;
   /// Index of the tree whose surface is nearest (smallest |p - c| - r); -1 without trees.
   int nearestTree(double x, double y) const;
+  /// The grid as flat arrays (pointers into this forest: valid while it lives), for
+  /// gridNearest on the host or, copied, on the device (include env/forest_grid.h to use it).
+  ForestGridView grid() const;
 
  private:
   /// Smallest surface distance below `upper` and its tree: (upper, -1) if none is nearer;
@@ -69,6 +74,7 @@ class Forest2D {
   std::vector<double> cellX_, cellY_, cellR_;
   std::vector<int> cellIndex_;  ///< index into trees_
   std::vector<int> bigTrees_;   ///< trees too large for the grid (radius > 4 cells), scanned directly
+  std::vector<double> bigX_, bigY_, bigR_;  ///< their centres and radii (SoA for the scan)
 };
 
 /// Parameters of a generated forest.

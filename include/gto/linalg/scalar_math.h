@@ -52,6 +52,7 @@ namespace gto {
 
 GTO_SCALAR_MATH_(sqrt, sqrtf, sqrt)
 GTO_SCALAR_MATH_(abs, fabsf, fabs)
+GTO_SCALAR_MATH_(floor, floorf, floor)
 #if defined(__CUDA_ARCH__)
 // CUDA's sin/cos keep a Payne-Hanek scratch array in local memory (a stack frame as soon as a
 // kernel calls two of them); ours stay in registers. Same contract as gto::sincos.
