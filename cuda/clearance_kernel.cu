@@ -9,7 +9,10 @@ namespace gto::cuda {
 
 namespace {
 
-__global__ void __launch_bounds__(kClearanceThreads) clearanceKernel(const env::PackedInterval* iv, const int* first,
+/// Min blocks 1 in the bounds: with the block size alone ptxas aims at 32 resident blocks
+/// and keeps the grid search of forest_grid.h in 96 registers with a 112-byte stack frame of
+/// spills; this way 128 registers, no local memory, 16 blocks per SM.
+__global__ void __launch_bounds__(kClearanceThreads, 1) clearanceKernel(const env::PackedInterval* iv, const int* first,
                                                                      int count, const env::FlatForest forest,
                                                                      double maxStep, double* out) {
   __shared__ double partial[kClearanceThreads * env::kClearanceReduceWidth];

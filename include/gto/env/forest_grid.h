@@ -56,45 +56,55 @@ GTO_HD_INLINE void gridNearest(const ForestGridView& g, double x, double y, doub
   if (g.nx <= 0 || g.ny <= 0 || g.binned == 0) return;
   const int ci = gridCellIndex(x, g.x0, g.cell, g.nx), cj = gridCellIndex(y, g.y0, g.cell, g.ny);
   const double tol = g.eps + 1e-12 * (gto::abs(x) + gto::abs(y));
-  const auto visit = [&](int i, int j) {
-    const int c = j * g.nx + i;
-    for (int k = g.cellStart[c]; k < g.cellStart[c + 1]; ++k)
-      consider(circleSurfaceDistance(g.cellX[k], g.cellY[k], g.cellR[k], x, y), g.cellIndex[k]);
-  };
-  visit(ci, cj);
-  for (int k = 1;; ++k) {
-    // Every cell at Chebyshev distance >= k from (ci, cj) lies beyond one side of the block
-    // of cells within k - 1; only sides with grid cells beyond them count. A tree centred in
-    // such a cell is at least d away, so its surface at least d - smallMaxRadius.
-    double d = 1e300;
-    bool more = false;
-    if (ci - k >= 0) {
-      d = gto::min(d, x - (g.x0 + (ci - k + 1) * g.cell));
-      more = true;
+  // Ring k: the cells at Chebyshev distance k from (ci, cj), walked as one sequence (rows
+  // j = cj - k and cj + k, then columns i = ci - k and ci + k) so that the scan of a cell has
+  // one call site and inlines on the device (no stack frame).
+  for (int k = 0;; ++k) {
+    if (k > 0) {
+      // Every cell at Chebyshev distance >= k from (ci, cj) lies beyond one side of the block
+      // of cells within k - 1; only sides with grid cells beyond them count. A tree centred
+      // in such a cell is at least d away, so its surface at least d - smallMaxRadius.
+      double d = 1e300;
+      bool more = false;
+      if (ci - k >= 0) {
+        d = gto::min(d, x - (g.x0 + (ci - k + 1) * g.cell));
+        more = true;
+      }
+      if (ci + k < g.nx) {
+        d = gto::min(d, g.x0 + (ci + k) * g.cell - x);
+        more = true;
+      }
+      if (cj - k >= 0) {
+        d = gto::min(d, y - (g.y0 + (cj - k + 1) * g.cell));
+        more = true;
+      }
+      if (cj + k < g.ny) {
+        d = gto::min(d, g.y0 + (cj + k) * g.cell - y);
+        more = true;
+      }
+      if (!more || d - g.smallMaxRadius - tol > *best) return;
     }
-    if (ci + k < g.nx) {
-      d = gto::min(d, g.x0 + (ci + k) * g.cell - x);
-      more = true;
+    const int cells = k == 0 ? 1 : 8 * k, row = 2 * k + 1;
+    for (int t = 0; t < cells; ++t) {
+      int i, j;
+      if (t < row) {
+        i = ci - k + t;
+        j = cj - k;
+      } else if (t < 2 * row) {
+        i = ci - k + (t - row);
+        j = cj + k;
+      } else if (t < 2 * row + row - 2) {
+        i = ci - k;
+        j = cj - k + 1 + (t - 2 * row);
+      } else {
+        i = ci + k;
+        j = cj - k + 1 + (t - 3 * row + 2);
+      }
+      if (i < 0 || i >= g.nx || j < 0 || j >= g.ny) continue;
+      const int c = j * g.nx + i;
+      for (int e = g.cellStart[c]; e < g.cellStart[c + 1]; ++e)
+        consider(circleSurfaceDistance(g.cellX[e], g.cellY[e], g.cellR[e], x, y), g.cellIndex[e]);
     }
-    if (cj - k >= 0) {
-      d = gto::min(d, y - (g.y0 + (cj - k + 1) * g.cell));
-      more = true;
-    }
-    if (cj + k < g.ny) {
-      d = gto::min(d, g.y0 + (cj + k) * g.cell - y);
-      more = true;
-    }
-    if (!more || d - g.smallMaxRadius - tol > *best) return;
-    const int i0 = ci - k > 0 ? ci - k : 0, i1 = ci + k < g.nx - 1 ? ci + k : g.nx - 1;
-    if (cj - k >= 0)
-      for (int i = i0; i <= i1; ++i) visit(i, cj - k);
-    if (cj + k < g.ny)
-      for (int i = i0; i <= i1; ++i) visit(i, cj + k);
-    const int j0 = cj - k + 1 > 0 ? cj - k + 1 : 0, j1 = cj + k - 1 < g.ny - 1 ? cj + k - 1 : g.ny - 1;
-    if (ci - k >= 0)
-      for (int j = j0; j <= j1; ++j) visit(ci - k, j);
-    if (ci + k < g.nx)
-      for (int j = j0; j <= j1; ++j) visit(ci + k, j);
   }
 }
 
