@@ -278,8 +278,10 @@ void DubinsNeighbors::nearest(const steer::Pose& q, std::size_t kOut, std::size_
 }
 
 void parallelFor(std::size_t count, const std::function<void(std::size_t)>& f) {
+  // At least 8 items a thread: starting a thread costs tens of microseconds, about what a
+  // small neighbour query does (a first round has only a few dozen).
   const std::size_t hw = std::max(1u, std::thread::hardware_concurrency());
-  const std::size_t workers = std::min(hw, count);
+  const std::size_t workers = std::min(hw, count / 8);
   if (workers <= 1) {
     for (std::size_t i = 0; i < count; ++i) f(i);
     return;

@@ -117,7 +117,7 @@ class DubinsNeighbors {
 };
 
 /// Runs f(i) for i in [0, count) on up to hardware_concurrency() threads (the caller's among
-/// them), in contiguous chunks; f must be safe to run concurrently for different i. The
+/// them, at least 8 items each), in contiguous chunks; f must be safe to run concurrently for different i. The
 /// first exception thrown is rethrown after every thread has finished.
 void parallelFor(std::size_t count, const std::function<void(std::size_t)>& f);
 
