@@ -182,15 +182,16 @@ ob::PlannerStatus BatchPRMstar::solve(const ob::PlannerTerminationCondition& ptc
     }
   }
 
-  // The informed set depends on the starts and the goal: rebuilt when they change, and the
-  // bounds of every vertex with it.
+  // The informed set depends on the starts, the goal and the heuristic factor: rebuilt when
+  // they change, and the bounds of every vertex with it.
   if (informed_ && heuristicFactor_ > 0 &&
-      (!informedSampler_ || informedStarts_ != startIds_.size())) {
+      (!informedSampler_ || informedStarts_ != startIds_.size() || informedFactor_ != heuristicFactor_)) {
     std::vector<steer::Pose> starts;
     for (std::size_t id : startIds_) starts.push_back(neighbors_.pose(id));
     informedSampler_ = std::make_unique<detail::InformedSampler>(si_, space_->rho(), std::move(starts),
                                                                  neighbors_.pose(goalId_), heuristicFactor_);
     informedStarts_ = startIds_.size();
+    informedFactor_ = heuristicFactor_;
     lbFrom_.clear();
     lbTo_.clear();
   }

@@ -219,6 +219,7 @@ class BatchPRMstar : public ompl::base::Planner {
   std::unique_ptr<detail::InformedSampler> informedSampler_;  ///< for the current starts and goal
   std::vector<double> lbFrom_, lbTo_;          ///< informed bounds start -> v and v -> goal [m], by id
   std::size_t informedStarts_ = 0;             ///< starts the informed sampler was made for
+  double informedFactor_ = 0;                  ///< and the heuristic factor its bounds use
   std::size_t goalId_ = 0;                     ///< goal vertex (valid when haveGoal_)
   bool haveGoal_ = false;
   detail::DubinsNeighbors neighbors_;
