@@ -44,9 +44,10 @@
 /// once sent, is not interrupted, so solve() may overrun by up to one round's steering time
 /// (bounded through max_round_samples). The defaults (25 samples, doubling, at most 4096 a
 /// round) are for a first path soon and the best cost at 50 ms on the CUDA backend
-/// (docs/benchmarks.md: on the default forest, 25 reaches 128.7 m by 46 ms, 100 only 140.9 m);
-/// a forest whose first path needs more samples costs a few small rounds. On the CPU (~0.3-0.4
-/// ms an edge at N = 16 on one core) a smaller max_round_samples keeps rounds short.
+/// (docs/benchmarks.md: on the default forest, 25 reached 128.7 m by 46 ms, 100 reached
+/// 140.9 m by 79 ms); a forest whose first path needs more samples costs a few small rounds.
+/// On the CPU (~0.3-0.4 ms an edge at N = 16 on one core) a smaller max_round_samples keeps
+/// rounds short.
 ///
 /// Parameter setters throw std::invalid_argument for a value outside the range stated;
 /// through params().setParam() (and so Benchmark configurations) that is a false return with
