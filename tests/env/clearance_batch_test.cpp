@@ -84,6 +84,44 @@ void expectSame(const ClearanceReport& got, const ClearanceReport& want, const s
   EXPECT_EQ(got.slack, want.slack) << what;
 }
 
+TEST(BatchClearance, FlattenedGridIsTheBruteForceClearance) {
+  // flatten() and flatForestView() lay the grid out as the GPU gets it; a slip in an offset
+  // (big trees, cell starts, binned trees) would change some sample's nearest tree. Against
+  // the brute-force scan of the trees as given, on forests with big trees, trees outside the
+  // bounds, duplicates, and none at all.
+  std::mt19937_64 rng(17);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  std::vector<gto::env::Tree> mixed;
+  for (int i = 0; i < 400; ++i) mixed.push_back({100 * U(rng), 100 * U(rng), 0.1 + 1.5 * U(rng)});
+  mixed.push_back({30, 30, 25});
+  mixed.push_back({70, 80, 12});
+  mixed.push_back({-50, 50, 3});
+  mixed.push_back({70, 80, 12});
+  const gto::env::Rect box{0, 0, 100, 100};
+  for (const std::vector<gto::env::Tree>& trees : {mixed, std::vector<gto::env::Tree>{}}) {
+    const Forest2D f(box, trees);
+    const gto::env::FlatForestData flat = gto::env::flatten(f);
+    const gto::env::FlatForest view = flat.view();
+    std::vector<double> tx, ty, tr;
+    for (const auto& t : trees) {
+      tx.push_back(t.x);
+      ty.push_back(t.y);
+      tr.push_back(t.radius);
+    }
+    const double bounds[4] = {box.xmin, box.ymin, box.xmax, box.ymax};
+    if (!trees.empty()) {
+      EXPECT_GT(view.grid.bigCount, 0);
+      EXPECT_GT(view.grid.binned, 0);
+    }
+    for (int i = 0; i < 20000; ++i) {
+      const double x = -20 + 140 * U(rng), y = -20 + 140 * U(rng);
+      const double want =
+          gto::env::forestClearance(bounds, tx.data(), ty.data(), tr.data(), static_cast<int>(tx.size()), x, y);
+      ASSERT_EQ(gto::env::gridForestClearance(view.bounds, view.grid, x, y), want) << "(" << x << ", " << y << ")";
+    }
+  }
+}
+
 TEST(BatchClearance, BlockCheckOnTheCpuRunnerIsTheHostCheckBitForBit) {
   const Forest2D f = testForest();
   const gto::env::FlatForestData flat = gto::env::flatten(f);
