@@ -9,17 +9,16 @@
 
 #include <algorithm>
 #include <chrono>
-#include <exception>
 #include <mutex>
 #include <cstring>
 #include <limits>
-#include <thread>
 #include <utility>
 
 #include "cuda/cuda_check.h"
 #include "cuda/dubins_kernel.h"
 #include "cuda/grow_buffer.h"
 #include "gto/colloc/dubins_edge.h"
+#include "gto/parallel_for.h"
 
 namespace gto {
 
@@ -44,35 +43,8 @@ struct Slot {
 };
 
 constexpr std::size_t kNoProblem = std::numeric_limits<std::size_t>::max();
-
-/// f(i) for i in [begin, end) on up to all cores in contiguous ranges; small ranges stay
-/// on the calling thread (starting threads costs more than they save there).
-template <typename F>
-void parallelFor(std::size_t begin, std::size_t end, const F& f) {
-  const std::size_t count = end - begin, minPerThread = 64;
-  const std::size_t hw = std::max(1u, std::thread::hardware_concurrency());
-  const std::size_t threads = std::min(hw, count / minPerThread);
-  if (threads <= 1) {
-    for (std::size_t i = begin; i < end; ++i) f(i);
-    return;
-  }
-  std::vector<std::thread> pool;
-  std::exception_ptr error;
-  std::mutex errorMutex;
-  for (std::size_t t = 0; t < threads; ++t) {
-    const std::size_t b = begin + count * t / threads, e = begin + count * (t + 1) / threads;
-    pool.emplace_back([&, b, e] {
-      try {
-        for (std::size_t i = b; i < e; ++i) f(i);
-      } catch (...) {
-        const std::lock_guard<std::mutex> lock(errorMutex);
-        if (!error) error = std::current_exception();
-      }
-    });
-  }
-  for (auto& th : pool) th.join();
-  if (error) std::rethrow_exception(error);
-}
+/// Edges a packing or unpacking thread takes at least (an edge is a few microseconds).
+constexpr std::size_t kMinEdgesPerThread = 64;
 
 double msSince(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
@@ -250,7 +222,7 @@ void CudaBackend::Impl::solve(Span<const EdgeQuery> edges, Span<const DubinsCar>
     const ChunkLayout<T> lay(std::size_t(slot.count), n);
     const auto* wOut = reinterpret_cast<const Vector<T, 4>*>(slot.hOut.data() + lay.wOut);
     const auto* res = reinterpret_cast<const DubinsBlockResult<T>*>(slot.hOut.data() + lay.results);
-    parallelFor(slot.edgeBegin, slot.edgeEnd, [&](std::size_t i) {
+    parallelFor(slot.edgeBegin, slot.edgeEnd, kMinEdgesPerThread, [&](std::size_t i) {
       const std::size_t first = slot.first[i - slot.edgeBegin];
       out[i] = solveDubinsEdgeFrom<T>(edges[i], cars, opt, [&](int s, const DubinsNlp<T>&, DubinsPoint<T>& xs) {
         const std::size_t p = first + std::size_t(s);
@@ -286,7 +258,7 @@ void CudaBackend::Impl::solve(Span<const EdgeQuery> edges, Span<const DubinsCar>
     slot.dOut.reserve(lay.outBytes);
     auto* prob = reinterpret_cast<cuda::DubinsKernelProblem<T>*>(slot.hIn.data() + lay.problems);
     auto* wIn = reinterpret_cast<Vector<T, 4>*>(slot.hIn.data() + lay.wIn);
-    parallelFor(e, end, [&](std::size_t i) {
+    parallelFor(e, end, kMinEdgesPerThread, [&](std::size_t i) {
       const std::size_t first = slot.first[i - e];
       if (first == kNoProblem) return;
       const EdgeQuery& q = edges[i];

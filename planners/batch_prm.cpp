@@ -297,7 +297,7 @@ bool BatchPRMstar::runRound(const ob::PlannerTerminationCondition& ptc) {
   };
   // The searches only read the neighbour grid: all cores at once, proposed in order after.
   std::vector<std::vector<detail::Neighbor>> outs(freshIds.size()), ins(freshIds.size());
-  detail::parallelFor(freshIds.size(), [&](std::size_t i) {
+  parallelFor(0, freshIds.size(), detail::kMinSearchesPerThread, [&](std::size_t i) {
     neighbors_.nearest(neighbors_.pose(freshIds[i]), k, k, &outs[i], &ins[i]);
   });
   for (std::size_t i = 0; i < freshIds.size(); ++i) {

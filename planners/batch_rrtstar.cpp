@@ -266,7 +266,7 @@ bool BatchRRTstar::runRound(const ob::PlannerTerminationCondition& ptc) {
   round.tentative = tentative.size();
   // Parent candidates: the kIn nearest nodes into each extension, searched on all cores (the
   // tree is not changed until the batch returns), then the nearest node if not among them.
-  detail::parallelFor(tentative.size(), [&](std::size_t i) {
+  parallelFor(0, tentative.size(), detail::kMinSearchesPerThread, [&](std::size_t i) {
     Tentative& t = tentative[i];
     const std::size_t from = t.parents.front();
     std::vector<detail::Neighbor> in;
@@ -343,7 +343,7 @@ bool BatchRRTstar::runRound(const ob::PlannerTerminationCondition& ptc) {
   std::vector<std::pair<std::size_t, std::size_t>> rewirePairs;
   pairs.clear();
   std::vector<std::vector<detail::Neighbor>> nears(added.size());
-  detail::parallelFor(added.size(), [&](std::size_t i) {
+  parallelFor(0, added.size(), detail::kMinSearchesPerThread, [&](std::size_t i) {
     neighbors_.nearest(neighbors_.pose(added[i]), kOut, 0, &nears[i], nullptr);
   });
   for (std::size_t i = 0; i < added.size(); ++i) {

@@ -4,8 +4,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <exception>
-#include <thread>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
@@ -277,31 +275,6 @@ void DubinsNeighbors::nearest(const steer::Pose& q, std::size_t kOut, std::size_
   }
 }
 
-void parallelFor(std::size_t count, const std::function<void(std::size_t)>& f) {
-  // At least 8 items a thread: starting a thread costs tens of microseconds, about what a
-  // small neighbour query does (a first round has only a few dozen).
-  const std::size_t hw = std::max(1u, std::thread::hardware_concurrency());
-  const std::size_t workers = std::min(hw, count / 8);
-  if (workers <= 1) {
-    for (std::size_t i = 0; i < count; ++i) f(i);
-    return;
-  }
-  std::vector<std::exception_ptr> errors(workers);
-  const auto run = [&](std::size_t w) {
-    try {
-      for (std::size_t i = w * count / workers; i < (w + 1) * count / workers; ++i) f(i);
-    } catch (...) {
-      errors[w] = std::current_exception();
-    }
-  };
-  std::vector<std::thread> threads;
-  threads.reserve(workers - 1);
-  for (std::size_t w = 1; w < workers; ++w) threads.emplace_back(run, w);
-  run(0);
-  for (std::thread& t : threads) t.join();
-  for (const std::exception_ptr& e : errors)
-    if (e) std::rethrow_exception(e);
-}
 
 // ---- Dense states and solution paths ----------------------------------------------------------
 

@@ -7,7 +7,6 @@
 
 #include <cstddef>
 #include <cstdint>
-#include <functional>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -23,6 +22,7 @@
 #include <ompl/util/RandomNumbers.h>
 
 #include "gto/colloc/edge.h"
+#include "gto/parallel_for.h"
 #include "gto/steer/batch_steer.h"
 #include "gto/steer/dubins_space.h"
 
@@ -116,10 +116,9 @@ class DubinsNeighbors {
   int iMin_ = 0, iMax_ = -1, jMin_ = 0, jMax_ = -1;  ///< occupied cells' range (empty: max < min)
 };
 
-/// Runs f(i) for i in [0, count) on up to hardware_concurrency() threads (the caller's among
-/// them, at least 8 items each), in contiguous chunks; f must be safe to run concurrently for different i. The
-/// first exception thrown is rethrown after every thread has finished.
-void parallelFor(std::size_t count, const std::function<void(std::size_t)>& f);
+/// Neighbour searches a thread takes at least in gto::parallelFor: one costs about what
+/// starting a thread does, and a first round has only a few dozen.
+constexpr std::size_t kMinSearchesPerThread = 8;
 
 /// Uniform samples of the informed set of a cost c: the valid states x with
 /// factor * (min over starts s of D(s, x) + D(x, g)) < c, D the analytic Dubins length. Any

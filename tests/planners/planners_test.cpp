@@ -606,7 +606,7 @@ TEST(BatchPlanners, DubinsNeighborsAnswerConcurrentQueriesAsSerialOnes) {
   std::vector<std::vector<gto::planners::detail::Neighbor>> serialOut(kQueries), serialIn(kQueries),
       parOut(kQueries), parIn(kQueries);
   for (std::size_t i = 0; i < kQueries; ++i) nn.nearest(queries[i], 20, 25, &serialOut[i], &serialIn[i]);
-  gto::planners::detail::parallelFor(kQueries, [&](std::size_t i) { nn.nearest(queries[i], 20, 25, &parOut[i], &parIn[i]); });
+  gto::parallelFor(0, kQueries, 1, [&](std::size_t i) { nn.nearest(queries[i], 20, 25, &parOut[i], &parIn[i]); });
   for (std::size_t i = 0; i < kQueries; ++i) {
     ASSERT_EQ(parOut[i].size(), 20u);
     ASSERT_EQ(parIn[i].size(), 25u);
@@ -614,7 +614,7 @@ TEST(BatchPlanners, DubinsNeighborsAnswerConcurrentQueriesAsSerialOnes) {
     for (std::size_t j = 0; j < 25; ++j) EXPECT_EQ(parIn[i][j].id, serialIn[i][j].id) << i << " in " << j;
   }
   // parallelFor passes the first exception on, after all threads finished.
-  EXPECT_THROW(gto::planners::detail::parallelFor(100, [](std::size_t i) {
+  EXPECT_THROW(gto::parallelFor(0, 100, 1, [](std::size_t i) {
                  if (i == 37) throw std::runtime_error("item 37");
                }),
                std::runtime_error);
