@@ -214,6 +214,7 @@ bool BatchRRTstar::runRound(const ob::PlannerTerminationCondition& ptc) {
   struct Tentative {
     ob::State* state = nullptr;
     steer::Pose pose{};
+    std::size_t nearest = 0;  ///< the node it extends from
     std::vector<std::size_t> parents;
     std::size_t firstPair = 0;  ///< its parent edges are pairs[firstPair ...]
     std::size_t goalPair = kNone;
@@ -259,7 +260,7 @@ bool BatchRRTstar::runRound(const ob::PlannerTerminationCondition& ptc) {
     Tentative t;
     t.state = x;
     t.pose = px;
-    t.parents.push_back(from);  // the nearest node; the others are searched below
+    t.nearest = from;  // the parent candidates are searched below
     tentative.push_back(std::move(t));
   }
   si_->freeState(sample);
@@ -268,12 +269,10 @@ bool BatchRRTstar::runRound(const ob::PlannerTerminationCondition& ptc) {
   // tree is not changed until the batch returns), then the nearest node if not among them.
   parallelFor(0, tentative.size(), detail::kMinSearchesPerThread, [&](std::size_t i) {
     Tentative& t = tentative[i];
-    const std::size_t from = t.parents.front();
     std::vector<detail::Neighbor> in;
     neighbors_.nearest(t.pose, 0, kIn, nullptr, &in);
-    t.parents.clear();
     for (const detail::Neighbor& n : in) t.parents.push_back(n.id);
-    if (std::find(t.parents.begin(), t.parents.end(), from) == t.parents.end()) t.parents.push_back(from);
+    if (std::find(t.parents.begin(), t.parents.end(), t.nearest) == t.parents.end()) t.parents.push_back(t.nearest);
   });
 
   // 2. One batch: parent candidates and goal connections.
