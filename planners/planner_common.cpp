@@ -180,16 +180,30 @@ void DubinsNeighbors::nearest(const steer::Pose& q, std::size_t kOut, std::size_
   std::vector<std::size_t> ids;
   // Bounds of both directions for the ids within Euclidean distance rOut (out) or rIn (in) of
   // q (the Dubins length is at least the Euclidean distance, so no other id can be below the
-  // radius); equal poses left out.
+  // radius); equal poses left out. The candidates' bounds (step 1 below) are kept, sorted by
+  // id, for step 2, whose radius search finds most of them again.
+  struct Known {
+    std::size_t id;
+    double out, in;
+  };
+  std::vector<Known> known, found;
   const auto evaluate = [&](double rOut, double rIn) {
     outAll.clear();
     inAll.clear();
+    found.clear();
     for (std::size_t id : ids) {
       const steer::Pose& p = poses_[id];
       if (steer::sameDubinsPose(q, p, rho_)) continue;
       const double e = std::hypot(p[0] - q[0], p[1] - q[1]);
-      if (kOut > 0 && e <= rOut) outAll.push_back({id, bound(q, p)});
-      if (kIn > 0 && e <= rIn) inAll.push_back({id, bound(p, q)});
+      const bool wantOut = kOut > 0 && e <= rOut, wantIn = kIn > 0 && e <= rIn;
+      if (!wantOut && !wantIn) continue;
+      const auto it = std::lower_bound(known.begin(), known.end(), id,
+                                       [](const Known& a, std::size_t b) { return a.id < b; });
+      const bool hit = it != known.end() && it->id == id;
+      Known k{id, 0.0, 0.0};
+      if (wantOut) outAll.push_back({id, k.out = hit ? it->out : bound(q, p)});
+      if (wantIn) inAll.push_back({id, k.in = hit ? it->in : bound(p, q)});
+      found.push_back(k);
     }
   };
   const int ci = cellOf(q[0]), cj = cellOf(q[1]);
@@ -238,6 +252,8 @@ void DubinsNeighbors::nearest(const steer::Pose& q, std::size_t kOut, std::size_
     evaluate(inf, inf);
   } else {
     evaluate(inf, inf);
+    known = found;  // both bounds of every candidate (step 1 wants both directions)
+    std::sort(known.begin(), known.end(), [](const Known& a, const Known& b) { return a.id < b.id; });
     // 2. The k-th bound of each direction is at least the true k-th; a vertex below it has a
     // Euclidean distance below it too. Without k candidates in a direction, all are needed.
     double rOut = inf, rIn = inf;
