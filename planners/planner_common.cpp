@@ -444,16 +444,29 @@ bool InformedSampler::sample(ob::State* state, double c, std::size_t maxTries) {
   const auto inEllipse = [&](const steer::Pose& s, double x, double y) {
     return std::hypot(x - s[0], y - s[1]) + std::hypot(x - goal_[0], y - goal_[1]) < sumDist;
   };
-  std::vector<double> areas(starts_.size(), 0.0);
-  double ellipseArea = 0;
-  for (std::size_t i = 0; i < starts_.size(); ++i) {
-    const double d = std::hypot(goal_[0] - starts_[i][0], goal_[1] - starts_[i][1]);
-    if (sumDist > d) {
-      const double a = sumDist / 2, b = std::sqrt(a * a - d * d / 4);
-      areas[i] = M_PI * a * b;
-      ellipseArea += areas[i];
+  // The ellipses of c: computed once per cost, not per call (a round samples one cost).
+  if (!(ellipsesFor_ == c)) {
+    ellipsesFor_ = c;
+    ellipses_.assign(starts_.size(), Ellipse{});
+    ellipseArea_ = 0;
+    for (std::size_t i = 0; i < starts_.size(); ++i) {
+      const steer::Pose& s = starts_[i];
+      Ellipse& el = ellipses_[i];
+      const double d = std::hypot(goal_[0] - s[0], goal_[1] - s[1]);
+      const double ang = std::atan2(goal_[1] - s[1], goal_[0] - s[0]);
+      el.cosA = std::cos(ang);
+      el.sinA = std::sin(ang);
+      el.cx = 0.5 * (s[0] + goal_[0]);
+      el.cy = 0.5 * (s[1] + goal_[1]);
+      if (sumDist > d) {
+        el.a = sumDist / 2;
+        el.b = std::sqrt(el.a * el.a - d * d / 4);
+        el.area = M_PI * el.a * el.b;
+        ellipseArea_ += el.area;
+      }
     }
   }
+  const double ellipseArea = ellipseArea_;
   const double boxArea = (xmax_ - xmin_) * (ymax_ - ymin_);
   const bool fromBox = !(ellipseArea < boxArea);  // also when c is infinite
   for (std::size_t t = 0; t < maxTries; ++t) {
@@ -467,18 +480,15 @@ bool InformedSampler::sample(ob::State* state, double c, std::size_t maxTries) {
       // An ellipse in proportion to its area, a uniform point in it (unit disc, scaled, turned).
       double pick = rng_.uniformReal(0, ellipseArea);
       std::size_t i = 0;
-      while (i + 1 < starts_.size() && (areas[i] == 0 || pick >= areas[i])) {
-        pick -= areas[i];
+      while (i + 1 < starts_.size() && (ellipses_[i].area == 0 || pick >= ellipses_[i].area)) {
+        pick -= ellipses_[i].area;
         ++i;
       }
-      const steer::Pose& s = starts_[i];
-      const double d = std::hypot(goal_[0] - s[0], goal_[1] - s[1]);
-      const double a = sumDist / 2, b = std::sqrt(a * a - d * d / 4);
+      const Ellipse& el = ellipses_[i];
       const double r = std::sqrt(rng_.uniform01()), phi = rng_.uniformReal(-M_PI, M_PI);
-      const double u = a * r * std::cos(phi), v = b * r * std::sin(phi);
-      const double ang = std::atan2(goal_[1] - s[1], goal_[0] - s[0]);
-      x = 0.5 * (s[0] + goal_[0]) + std::cos(ang) * u - std::sin(ang) * v;
-      y = 0.5 * (s[1] + goal_[1]) + std::sin(ang) * u + std::cos(ang) * v;
+      const double u = el.a * r * std::cos(phi), v = el.b * r * std::sin(phi);
+      x = el.cx + el.cosA * u - el.sinA * v;
+      y = el.cy + el.sinA * u + el.cosA * v;
       if (x < xmin_ || x > xmax_ || y < ymin_ || y > ymax_) continue;
       if (starts_.size() > 1) {
         std::size_t holding = 0;

@@ -7,6 +7,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -160,6 +161,14 @@ class InformedSampler {
   double xmin_, xmax_, ymin_, ymax_;
   ompl::RNG rng_;
   std::size_t draws_ = 0, accepted_ = 0;
+  /// One start's Euclidean ellipse for the cost last sampled: semi-axes, area (0: empty),
+  /// centre and the direction of its major axis.
+  struct Ellipse {
+    double a = 0, b = 0, area = 0, cx = 0, cy = 0, cosA = 1, sinA = 0;
+  };
+  std::vector<Ellipse> ellipses_;
+  double ellipseArea_ = 0;
+  double ellipsesFor_ = std::numeric_limits<double>::quiet_NaN();  ///< the cost they are for
 };
 
 /// The times 0, dt, 2 dt, ..., t_f of a trajectory's dense states (t_f always included).
