@@ -12,6 +12,7 @@ if(GTO_HAVE_CUDA)
   target_compile_definitions(gto_tests PRIVATE GTO_TEST_CUDA=1)
 endif()
 
+target_sources(gto_tests PRIVATE parallel_for_test.cpp)
 add_subdirectory(linalg)
 add_subdirectory(models)
 add_subdirectory(colloc)

@@ -1,19 +1,123 @@
 /// @file
 /// parallelFor: the one fork-join loop of the host code (the CUDA backend's packing and
-/// unpacking, the planners' neighbour searches).
+/// unpacking, the planners' neighbour searches), on a pool of threads that outlives the
+/// calls: a planner round or a GPU batch of a few hundred edges is over in a millisecond,
+/// and starting and joining 15 threads each time took a good part of that.
 #pragma once
 
 #include <algorithm>
+#include <condition_variable>
 #include <cstddef>
+#include <cstdint>
 #include <exception>
+#include <functional>
+#include <mutex>
 #include <thread>
 #include <vector>
 
 namespace gto {
 
+namespace detail {
+
+/// hardware_concurrency() - 1 threads, started on first use, that run one fork-join job at a
+/// time; the calling thread takes part as worker 0.
+class ForkJoinPool {
+ public:
+  /// The process's pool (function-local static: one for every translation unit).
+  static ForkJoinPool& instance() {
+    static ForkJoinPool pool;
+    return pool;
+  }
+
+  /// Threads of the pool besides the caller.
+  std::size_t threads() const { return threads_.size(); }
+
+  /// Runs job(w) for every w in [0, workers): w = 0 on the caller, the others on the pool,
+  /// and returns when all are done. False, having run nothing, if workers - 1 exceeds the
+  /// pool or the pool is busy (another thread's job, or a job calling parallelFor from
+  /// inside): the caller then starts threads of its own. job must not throw.
+  bool run(std::size_t workers, const std::function<void(std::size_t)>& job) {
+    if (workers - 1 > threads_.size()) return false;
+    std::unique_lock<std::mutex> turn(busy_, std::try_to_lock);
+    if (!turn.owns_lock()) return false;
+    {
+      std::lock_guard<std::mutex> lock(m_);
+      job_ = &job;
+      workers_ = workers;
+      next_ = 1;
+      finished_ = 1;  // worker 0, counted when the caller is done below
+      ++generation_;
+    }
+    wake_.notify_all();
+    job(0);
+    std::unique_lock<std::mutex> lock(m_);
+    // Unclaimed workers are run here rather than waited for (a pool thread may be slow to
+    // wake).
+    while (next_ < workers_) {
+      const std::size_t w = next_++;
+      lock.unlock();
+      job(w);
+      lock.lock();
+      ++finished_;
+    }
+    done_.wait(lock, [&] { return finished_ == workers_; });
+    job_ = nullptr;
+    return true;
+  }
+
+  ForkJoinPool(const ForkJoinPool&) = delete;
+  ForkJoinPool& operator=(const ForkJoinPool&) = delete;
+
+  ~ForkJoinPool() {
+    {
+      std::lock_guard<std::mutex> lock(m_);
+      stop_ = true;
+    }
+    wake_.notify_all();
+    for (std::thread& t : threads_) t.join();
+  }
+
+ private:
+  ForkJoinPool() {
+    const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
+    threads_.reserve(hw - 1);
+    for (unsigned i = 1; i < hw; ++i) threads_.emplace_back([this] { loop(); });
+  }
+
+  void loop() {
+    std::uint64_t seen = 0;
+    std::unique_lock<std::mutex> lock(m_);
+    for (;;) {
+      wake_.wait(lock, [&] { return stop_ || generation_ != seen; });
+      if (stop_) return;
+      seen = generation_;
+      while (job_ != nullptr && next_ < workers_) {
+        const std::size_t w = next_++;
+        const std::function<void(std::size_t)>* job = job_;
+        lock.unlock();
+        (*job)(w);
+        lock.lock();
+        if (++finished_ == workers_) done_.notify_one();
+      }
+    }
+  }
+
+  std::mutex busy_;  // held by the caller of the job in flight
+  std::mutex m_;     // guards everything below
+  std::condition_variable wake_, done_;
+  const std::function<void(std::size_t)>* job_ = nullptr;
+  std::size_t workers_ = 0, next_ = 0, finished_ = 0;
+  std::uint64_t generation_ = 0;
+  bool stop_ = false;
+  std::vector<std::thread> threads_;
+};
+
+}  // namespace detail
+
 /// f(i) for i in [begin, end) on up to hardware_concurrency() threads in contiguous ranges,
-/// the calling thread among them, at least minPerThread items a thread (starting a thread
-/// costs tens of microseconds: small ranges stay on the calling thread). f must be safe to
+/// the calling thread among them, at least minPerThread items a thread (waking a thread
+/// costs microseconds: small ranges stay on the calling thread). The threads are the
+/// process's ForkJoinPool; while it is busy, threads of this call's own. f must be safe to
 /// run concurrently for different i. The first exception thrown (by range) is rethrown once
 /// every thread has finished.
 template <typename F>
@@ -26,18 +130,20 @@ void parallelFor(std::size_t begin, std::size_t end, std::size_t minPerThread, c
     return;
   }
   std::vector<std::exception_ptr> errors(workers);
-  const auto run = [&](std::size_t w) {
+  const std::function<void(std::size_t)> run = [&](std::size_t w) {
     try {
       for (std::size_t i = begin + w * count / workers; i < begin + (w + 1) * count / workers; ++i) f(i);
     } catch (...) {
       errors[w] = std::current_exception();
     }
   };
-  std::vector<std::thread> threads;
-  threads.reserve(workers - 1);
-  for (std::size_t w = 1; w < workers; ++w) threads.emplace_back(run, w);
-  run(0);
-  for (std::thread& t : threads) t.join();
+  if (!detail::ForkJoinPool::instance().run(workers, run)) {
+    std::vector<std::thread> threads;
+    threads.reserve(workers - 1);
+    for (std::size_t w = 1; w < workers; ++w) threads.emplace_back(run, w);
+    run(0);
+    for (std::thread& t : threads) t.join();
+  }
   for (const std::exception_ptr& e : errors)
     if (e) std::rethrow_exception(e);
 }
