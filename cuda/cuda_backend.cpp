@@ -9,9 +9,10 @@
 
 #include <algorithm>
 #include <chrono>
-#include <mutex>
 #include <cstring>
 #include <limits>
+#include <mutex>
+#include <type_traits>
 #include <utility>
 
 #include "cuda/cuda_check.h"
@@ -43,8 +44,9 @@ struct Slot {
 };
 
 constexpr std::size_t kNoProblem = std::numeric_limits<std::size_t>::max();
-/// Edges a packing or unpacking thread takes at least (an edge is a few microseconds).
-constexpr std::size_t kMinEdgesPerThread = 64;
+/// Edges a packing or unpacking thread takes at least (an edge is one to two microseconds,
+/// waking a thread of the pool a few).
+constexpr std::size_t kMinEdgesPerThread = 32;
 
 double msSince(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
@@ -73,6 +75,30 @@ struct CudaBackend::Impl {
   Slot slots[2];
   DeviceBuffer dScale;
   CudaSolveTimings timings;
+  /// The last launch shape and what it was for: a shape takes five driver calls, and a
+  /// planner's calls all have the same one.
+  struct ShapeKey {
+    bool isFloat = false;
+    int n = 0, filterCap = 0, threads = 0;
+    bool operator==(const ShapeKey& o) const {
+      return isFloat == o.isFloat && n == o.n && filterCap == o.filterCap && threads == o.threads;
+    }
+  };
+  ShapeKey shapeKey;
+  cuda::DubinsKernelShape cachedShape;  // valid when cachedShape.threads > 0
+  int sms = 0;
+
+  template <typename T>
+  const cuda::DubinsKernelShape& shapeFor(int n, int filterCap, int threads) {
+    const ShapeKey key{std::is_same<T, float>::value, n, filterCap, threads};
+    if (cachedShape.threads == 0 || !(key == shapeKey)) {
+      cachedShape = cuda::DubinsKernelShape();  // invalid until the queries succeed
+      const cuda::DubinsKernelShape s = cuda::dubinsKernelShape<T>(n, filterCap, threads);
+      cachedShape = s;
+      shapeKey = key;
+    }
+    return cachedShape;
+  }
 
   ~Impl() {
     for (Slot& s : slots) {
@@ -116,6 +142,7 @@ CudaBackend::CudaBackend(int device) : impl_(std::make_unique<Impl>()) {
   GTO_CUDA_CHECK(cudaGetDeviceProperties(&prop, device));
   impl_->name = prop.name;
   impl_->totalMem = prop.totalGlobalMem;
+  impl_->sms = prop.multiProcessorCount;
   for (Slot& s : impl_->slots) {
     GTO_CUDA_CHECK(cudaStreamCreateWithFlags(&s.stream, cudaStreamNonBlocking));
     GTO_CUDA_CHECK(cudaEventCreate(&s.done));
@@ -132,9 +159,11 @@ CudaKernelInfo CudaBackend::kernelInfo(const SolveOptions& opt) {
   const std::lock_guard<std::mutex> turn(mutex_);
   GTO_CUDA_CHECK(cudaSetDevice(impl_->device));
   const bool isFloat = opt.precision == Precision::kFloat;
+  // Through the cache: a shape sets the kernel's shared-memory attribute, which the cached
+  // shape's launches rely on.
   const cuda::DubinsKernelShape s =
-      isFloat ? cuda::dubinsKernelShape<float>(opt.intervals, dubinsBlockOptions<float>(opt).filterCap, blockThreads_)
-              : cuda::dubinsKernelShape<double>(opt.intervals, dubinsBlockOptions<double>(opt).filterCap, blockThreads_);
+      isFloat ? impl_->shapeFor<float>(opt.intervals, dubinsBlockOptions<float>(opt).filterCap, blockThreads_)
+              : impl_->shapeFor<double>(opt.intervals, dubinsBlockOptions<double>(opt).filterCap, blockThreads_);
   CudaKernelInfo info;
   info.threads = s.threads;
   info.workBytes = s.workBytes;
@@ -189,16 +218,13 @@ void CudaBackend::Impl::solve(Span<const EdgeQuery> edges, Span<const DubinsCar>
   }
   const int n = opt.intervals;
   const DubinsBlockOptions<T> bopt = dubinsBlockOptions<T>(opt);
-  const cuda::DubinsKernelShape shape = cuda::dubinsKernelShape<T>(n, bopt.filterCap, blockThreads);
+  const cuda::DubinsKernelShape shape = shapeFor<T>(n, bopt.filterCap, blockThreads);
   // Chunks of at most ~256 MB of buffers (or what was asked), whole edges each.
   const ChunkLayout<T> one(1, n);
   if (chunkStarts == 0)
     chunkStarts = std::clamp<std::size_t>((std::size_t(256) << 20) / (one.inBytes + one.outBytes), kMaxStarts,
                                           std::size_t(1) << 18);
   chunkStarts = std::max<std::size_t>(chunkStarts, kMaxStarts + 1);
-  int dev = 0, sms = 0;
-  GTO_CUDA_CHECK(cudaGetDevice(&dev));
-  GTO_CUDA_CHECK(cudaDeviceGetAttribute(&sms, cudaDevAttrMultiProcessorCount, dev));
   const std::size_t resident = std::size_t(sms) * std::size_t(std::max(1, shape.blocksPerSm));
 
   // The mesh is the same for every edge.

@@ -3,6 +3,7 @@
 /// Internal to cuda/ (pulls in the CUDA runtime API through cuda_check.h).
 #pragma once
 
+#include <algorithm>
 #include <cstddef>
 
 #include "cuda/cuda_check.h"
@@ -24,8 +25,13 @@ class GrowBuffer {
     else
       GTO_CUDA_CHECK_NOTHROW(cudaFree(p_));
   }
+  /// At least bytes. Growing, it at least doubles (by at most kMaxGrowth beyond what was
+  /// asked, at least kMinBytes), so that a planner's growing rounds reallocate a few times,
+  /// not every round: freeing device memory waits for the whole device, and pinning host
+  /// memory costs time per page.
   void reserve(std::size_t bytes) {
     if (bytes <= bytes_) return;
+    bytes = std::max({bytes, std::min(2 * bytes_, bytes + kMaxGrowth), kMinBytes});
     if (p_ != nullptr) {
       if (kPinned)
         GTO_CUDA_CHECK(cudaFreeHost(p_));
@@ -43,6 +49,8 @@ class GrowBuffer {
   unsigned char* data() const { return static_cast<unsigned char*>(p_); }
 
  private:
+  static constexpr std::size_t kMinBytes = std::size_t(64) << 10;
+  static constexpr std::size_t kMaxGrowth = std::size_t(64) << 20;
   void* p_ = nullptr;
   std::size_t bytes_ = 0;
 };

@@ -465,9 +465,9 @@ nlohmann::json benchmarkScenario(const gto::env::Scenario& sc, const std::string
       std::printf("backend: %s (%s), N = %d, %s%s\n", steer->backendName(), steer->backendNote().c_str(), opt.intervals,
                   opt.precision.c_str(),
                   std::string(steer->backendName()) == "cuda" ? "" : ": no GPU in use, steering on the CPU");
-      // Warm the backend (CUDA context, thread pool) before Benchmark measures memory and time.
-      (void)steer->steerOne(sc.start, {sc.start[0] + 2 * sc.rho * std::cos(sc.start[2]),
-                                       sc.start[1] + 2 * sc.rho * std::sin(sc.start[2]), sc.start[2]});
+      // Warm the backend (kernels loaded, buffers sized) before Benchmark measures memory and
+      // time: one-time costs are not the planners'.
+      steer->warmUp();
     }
 
     ot::Benchmark bench(ss, "bench_planners " + sc.name);

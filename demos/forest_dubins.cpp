@@ -242,6 +242,10 @@ int main(int argc, char** argv) {
     std::printf("backend: %s%s\n", steer->backendNote().c_str(),
                 std::string(steer->backendName()) == "cuda" ? "" : " (no GPU in use: planning on the CPU)");
 
+    // One-time costs (GPU kernels loaded, buffers sized) before the clock starts, as in
+    // bench_planners: the time to the first solution is the planner's.
+    steer->warmUp();
+
     ob::PlannerPtr p;
     gto::planners::BatchPRMstar* prm = nullptr;
     gto::planners::BatchRRTstar* rrt = nullptr;

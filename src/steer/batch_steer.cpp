@@ -318,6 +318,20 @@ SteerEdge BatchSteer::steerOne(const Pose& start, const Pose& goal) {
   return std::move(r.front());
 }
 
+void BatchSteer::warmUp(std::size_t edges) {
+  // A row of straight edges two turning radii long, each shifted by a few centimetres:
+  // distinct pairs (no cache hits, no repeats) that every backend solves.
+  const double r = config_.car.rho, step = 0.01 * r;
+  std::vector<PosePair> pairs(edges);
+  for (std::size_t i = 0; i < edges; ++i) {
+    const double y = step * static_cast<double>(i);
+    pairs[i] = PosePair{Pose{0.0, y, 0.0}, Pose{2 * r, y, 0.0}};
+  }
+  (void)steer(pairs);
+  clearCache();
+  resetStats();
+}
+
 SteerStats BatchSteer::stats() const {
   std::lock_guard<std::mutex> lock(mutex_);
   return stats_;

@@ -222,6 +222,41 @@ TEST(BatchSteer, CacheHitsAreIdenticalAndNotSolvedAgain) {
   EXPECT_EQ(steer.cacheSize(), 0u);
 }
 
+// warmUp() leaves no trace: counters zero, cache empty, and the next results are a fresh
+// BatchSteer's, bit for bit (on the GPU too, where it loads the kernels and sizes buffers).
+void expectWarmUpLeavesNoTrace(const gto::steer::BatchSteerConfig& cfg) {
+  const auto pairs = randomPairs(30, gto::test::kSteerSeed + 9);
+  BatchSteer fresh(cfg);
+  const auto ref = fresh.steer(pairs);
+  BatchSteer warm(cfg);
+  warm.warmUp(100);
+  EXPECT_EQ(warm.stats().calls, 0u);
+  EXPECT_EQ(warm.stats().solved, 0u);
+  EXPECT_EQ(warm.cacheSize(), 0u);
+  const auto got = warm.steer(pairs);
+  EXPECT_EQ(warm.stats().solved, pairs.size());  // nothing came from a warm-up cache
+  for (std::size_t i = 0; i < pairs.size(); ++i) {
+    expectSameResult(got[i].result, ref[i].result, i);
+    EXPECT_EQ(got[i].cert.certified, ref[i].cert.certified) << i;
+    EXPECT_TRUE(sameBits(got[i].cert.minClearance, ref[i].cert.minClearance)) << i;
+  }
+}
+
+TEST(BatchSteer, WarmUpLeavesNoTrace) {
+  const gto::env::Forest2D forest = gto::test::smallForest();
+  expectWarmUpLeavesNoTrace(gto::test::testConfig(2.0, &forest));
+}
+
+#ifdef GTO_HAVE_CUDA_BACKEND
+TEST(BatchSteer, CudaWarmUpLeavesNoTrace) {
+  if (gto::CudaBackend::deviceCount() == 0) GTEST_SKIP() << "no CUDA device";
+  const gto::env::Forest2D forest = gto::test::smallForest();
+  auto cfg = gto::test::testConfig(2.0, &forest);
+  cfg.backend = "cuda";
+  expectWarmUpLeavesNoTrace(cfg);
+}
+#endif
+
 TEST(BatchSteer, CacheCapacityBoundsItsSize) {
   auto cfg = gto::test::testConfig();
   cfg.cacheCapacity = 5;

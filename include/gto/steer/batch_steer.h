@@ -117,6 +117,11 @@ class BatchSteer {
   std::vector<SteerEdge> steer(Span<const PosePair> pairs);
   /// One pair: steer() of a batch of one.
   SteerEdge steerOne(const Pose& start, const Pose& goal);
+  /// Pays the backend's one-time costs before planning: steers `edges` distinct short
+  /// edges (loading the GPU kernels, sizing the buffers for batches of about that many),
+  /// then empties the cache and zeroes the counters. The first planner round is then as
+  /// fast as the later ones.
+  void warmUp(std::size_t edges = 1024);
   /// The certificate of a result under this configuration (tolerances, forest, margin).
   Certificate certify(const EdgeResult& result) const;
 
