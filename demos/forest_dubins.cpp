@@ -270,15 +270,19 @@ int main(int argc, char** argv) {
     p->setup();
     auto bestCost = [&] { return prm != nullptr ? prm->bestCost() : rrt->bestCost(); };
 
-    // Plan in growing slices so that progress (and the time to the first solution, to within
-    // a slice) can be reported without touching the planner's loop.
+    // Plan in growing slices so that progress can be reported without touching the planner's
+    // loop. The time to the first solution is the planner's own report of it (a slice ends
+    // only with the round that is running then, so its end can be a round late).
     const auto t0 = Clock::now();
     double firstSolution = -1, slice = 0.005;
+    pdef->setIntermediateSolutionCallback([&](const ob::Planner*, const std::vector<const ob::State*>&, const ob::Cost&) {
+      if (firstSolution < 0) firstSolution = secondsSince(t0);
+    });
     while (secondsSince(t0) < time) {
       const double left = time - secondsSince(t0);
       p->solve(ob::timedPlannerTerminationCondition(std::min(slice, left)));
       const double now = secondsSince(t0), c = bestCost();
-      if (firstSolution < 0 && std::isfinite(c)) firstSolution = now;
+      if (firstSolution < 0 && std::isfinite(c)) firstSolution = now;  // a planner that does not report
       if (!quiet) {
         const gto::steer::SteerStats st = steer->stats();
         std::printf("  %8.3f s  best cost %10.3f m  edges solved %8llu  certified %8llu\n", now, c,
