@@ -159,8 +159,6 @@ CudaKernelInfo CudaBackend::kernelInfo(const SolveOptions& opt) {
   const std::lock_guard<std::mutex> turn(mutex_);
   GTO_CUDA_CHECK(cudaSetDevice(impl_->device));
   const bool isFloat = opt.precision == Precision::kFloat;
-  // Through the cache: a shape sets the kernel's shared-memory attribute, which the cached
-  // shape's launches rely on.
   const cuda::DubinsKernelShape s =
       isFloat ? impl_->shapeFor<float>(opt.intervals, dubinsBlockOptions<float>(opt).filterCap, blockThreads_)
               : impl_->shapeFor<double>(opt.intervals, dubinsBlockOptions<double>(opt).filterCap, blockThreads_);

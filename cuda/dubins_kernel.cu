@@ -75,6 +75,11 @@ void launchDubinsKernel(const DubinsKernelArgs<T>& a, const DubinsKernelShape& s
     const int resident = sms * (shape.blocksPerSm > 0 ? shape.blocksPerSm : 1);
     grid = a.count < resident ? a.count : resident;
   }
+  // The shared-memory limit is the kernel's, not this shape's: another shape (another
+  // CudaBackend, or kernelInfo() for another N) may have set it lower since.
+  if (shape.shared)
+    GTO_CUDA_CHECK(cudaFuncSetAttribute(dubinsSolveKernel<T>, cudaFuncAttributeMaxDynamicSharedMemorySize,
+                                        int(shape.workBytes)));
   dubinsSolveKernel<T><<<grid, shape.threads, shape.shared ? shape.workBytes : 0, stream>>>(a);
   GTO_CUDA_CHECK(cudaGetLastError());
 }

@@ -51,7 +51,8 @@ struct DubinsKernelShape {
 template <typename T>
 DubinsKernelShape dubinsKernelShape(int n, int filterCap, int threads = 0);
 
-/// Launches the kernel for a.count problems on stream with shape (grid chosen here:
+/// Launches the kernel for a.count problems on stream with shape (the kernel's shared-memory
+/// limit set to the shape's; grid chosen here:
 /// one block per problem with shared workspace, resident blocks otherwise).
 template <typename T>
 void launchDubinsKernel(const DubinsKernelArgs<T>& a, const DubinsKernelShape& shape, cudaStream_t stream);

@@ -94,6 +94,25 @@ TEST(CudaBackend, AgreesWithCpuSerialAndRepeatsBitForBit) {
   }
 }
 
+// Two backends in one process share the kernel and its shared-memory limit: a backend whose
+// cached launch shape needs more than another backend set since must still launch (and the
+// answers stay those of a backend alone).
+TEST(CudaBackend, TwoBackendsWithDifferentNShareTheKernel) {
+  GTO_REQUIRE_GPU();
+  gto::CudaBackend big, small;
+  const auto qs = gto::test::randomPairs(20, 99u, 2.0);
+  gto::SolveOptions wide, narrow;
+  wide.intervals = 64;
+  narrow.intervals = 8;
+  for (gto::SolveOptions* o : {&wide, &narrow}) o->precision = gto::Precision::kFloat;
+  ASSERT_TRUE(big.kernelInfo(wide).sharedWorkspace);
+  ASSERT_GT(big.kernelInfo(wide).workBytes, small.kernelInfo(narrow).workBytes);
+  const auto first = big.solve(qs, kCars, wide);
+  (void)small.solve(qs, kCars, narrow);  // the kernel's limit is now the narrow shape's
+  const auto again = big.solve(qs, kCars, wide);
+  expectBitIdentical(first, again);
+}
+
 // Small enough for compute-sanitizer's memcheck, racecheck and synccheck: odd N with fewer
 // knots than threads and more, float and double, and the global-memory workspace.
 TEST(CudaBackend, SmallBatchForSanitizers) {
