@@ -3,6 +3,8 @@
 // double here only.
 #include "cuda/dubins_kernel.h"
 
+#include <mutex>
+
 #include "cuda/block_exec_cuda.cuh"
 #include "cuda/cuda_check.h"
 
@@ -42,6 +44,10 @@ __global__ void __launch_bounds__(256, 1) dubinsSolveKernel(const DubinsKernelAr
   }
 }
 
+/// Guards the kernels' shared-memory limits from being set between another thread's setting
+/// and its use (the occupancy query, the launch).
+std::mutex smemLimitMutex;
+
 }  // namespace
 
 template <typename T>
@@ -58,6 +64,7 @@ DubinsKernelShape dubinsKernelShape(int n, int filterCap, int threads) {
   s.localBytes = attr.localSizeBytes;
   s.shared = s.workBytes + attr.sharedSizeBytes <= std::size_t(optin);
   const std::size_t dyn = s.shared ? s.workBytes : 0;
+  const std::lock_guard<std::mutex> turn(smemLimitMutex);  // the query below reads the limit
   if (s.shared)
     GTO_CUDA_CHECK(cudaFuncSetAttribute(dubinsSolveKernel<T>, cudaFuncAttributeMaxDynamicSharedMemorySize, int(dyn)));
   GTO_CUDA_CHECK(cudaOccupancyMaxActiveBlocksPerMultiprocessor(&s.blocksPerSm, dubinsSolveKernel<T>, s.threads, dyn));
@@ -76,7 +83,10 @@ void launchDubinsKernel(const DubinsKernelArgs<T>& a, const DubinsKernelShape& s
     grid = a.count < resident ? a.count : resident;
   }
   // The shared-memory limit is the kernel's, not this shape's: another shape (another
-  // CudaBackend, or kernelInfo() for another N) may have set it lower since.
+  // CudaBackend, or kernelInfo() for another N) may have set it lower since, or may set it
+  // from another thread between the two calls below (the lock is held while the launch is
+  // queued, not while it runs).
+  const std::lock_guard<std::mutex> turn(smemLimitMutex);
   if (shape.shared)
     GTO_CUDA_CHECK(cudaFuncSetAttribute(dubinsSolveKernel<T>, cudaFuncAttributeMaxDynamicSharedMemorySize,
                                         int(shape.workBytes)));

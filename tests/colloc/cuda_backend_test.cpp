@@ -11,6 +11,7 @@
 #include <limits>
 #include <random>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "colloc/optimality_check.h"
@@ -108,9 +109,18 @@ TEST(CudaBackend, TwoBackendsWithDifferentNShareTheKernel) {
   ASSERT_TRUE(big.kernelInfo(wide).sharedWorkspace);
   ASSERT_GT(big.kernelInfo(wide).workBytes, small.kernelInfo(narrow).workBytes);
   const auto first = big.solve(qs, kCars, wide);
-  (void)small.solve(qs, kCars, narrow);  // the kernel's limit is now the narrow shape's
+  const auto firstNarrow = small.solve(qs, kCars, narrow);  // the kernel's limit is now the narrow shape's
   const auto again = big.solve(qs, kCars, wide);
   expectBitIdentical(first, again);
+  // And from two threads at once, each on its own backend.
+  std::vector<EdgeResult> lastWide, lastNarrow;
+  std::thread other([&] {
+    for (int rep = 0; rep < 20; ++rep) lastNarrow = small.solve(qs, kCars, narrow);
+  });
+  for (int rep = 0; rep < 20; ++rep) lastWide = big.solve(qs, kCars, wide);
+  other.join();
+  expectBitIdentical(first, lastWide);
+  expectBitIdentical(firstNarrow, lastNarrow);
 }
 
 // Small enough for compute-sanitizer's memcheck, racecheck and synccheck: odd N with fewer
