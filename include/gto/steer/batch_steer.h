@@ -119,8 +119,8 @@ class BatchSteer {
   SteerEdge steerOne(const Pose& start, const Pose& goal);
   /// Pays the backend's one-time costs before planning: steers `edges` distinct short
   /// edges (loading the GPU kernels, sizing the buffers for batches of about that many),
-  /// then empties the cache and zeroes the counters. The first planner round is then as
-  /// fast as the later ones.
+  /// then empties the cache and zeroes the counters, so that the first planner round does
+  /// not pay those costs.
   void warmUp(std::size_t edges = 1024);
   /// The certificate of a result under this configuration (tolerances, forest, margin).
   Certificate certify(const EdgeResult& result) const;
