@@ -151,7 +151,7 @@ int main(int argc, char** argv) {
   std::string precision = "float";
   std::vector<std::string> params;
   std::uint64_t seed = 1;
-  bool quiet = false;
+  bool quiet = false, noWarmUp = false;
   po::options_description desc(
       "forest_dubins: plan a Dubins car (forward only, turning radius rho) through a forest of trees with a\n"
       "batch planner whose edges are optimized, certified trajectories (GPU when available, else all CPU\n"
@@ -176,7 +176,9 @@ int main(int argc, char** argv) {
       ("svg", po::value(&svg)->default_value(svg), "SVG picture to write ('' for none)")
       ("json", po::value(&json)->default_value(json), "JSON result to write ('' for none)")
       ("save-scenario", po::value(&saveScenario), "also write the scenario used as JSON")
-      ("quiet,q", po::bool_switch(&quiet), "no progress lines");
+      ("quiet,q", po::bool_switch(&quiet), "no progress lines")
+      ("no-warm-up", po::bool_switch(&noWarmUp), "skip the warm-up before the clock starts (measures what the "
+       "first GPU call costs the first round)");
   po::variables_map vm;
   try {
     po::store(po::parse_command_line(argc, argv, desc), vm);
@@ -244,7 +246,9 @@ int main(int argc, char** argv) {
 
     // One-time costs (GPU kernels loaded, buffers sized) before the clock starts, as in
     // bench_planners: the time to the first solution is the planner's.
-    steer->warmUp();
+    const auto warm0 = std::chrono::steady_clock::now();
+    if (!noWarmUp) steer->warmUp();
+    const double warmUpMs = 1e3 * std::chrono::duration<double>(std::chrono::steady_clock::now() - warm0).count();
 
     ob::PlannerPtr p;
     gto::planners::BatchPRMstar* prm = nullptr;
@@ -328,7 +332,10 @@ int main(int argc, char** argv) {
                 static_cast<unsigned long long>(st.cacheHits));
     std::printf("  steering                 %.0f edges/s (%.3f s in the backend, %.3f s in clearance checks)\n",
                 st.solveSeconds > 0 ? double(st.solved) / st.solveSeconds : 0.0, st.solveSeconds, st.checkSeconds);
-    std::printf("  planning time            %.3f s\n", total);
+    if (noWarmUp)
+      std::printf("  planning time            %.3f s (no warm-up: the first round paid the one-time costs)\n", total);
+    else
+      std::printf("  planning time            %.3f s (after a warm-up of %.1f ms, not counted)\n", total, warmUpMs);
     if (solved)
       std::printf("  path re-checked          %zu states, minimum clearance %.3f m (margin %.3f m): %s\n", pathStates,
                   minClear, sc.margin, minClear >= sc.margin ? "ok" : "COLLISION");

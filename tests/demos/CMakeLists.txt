@@ -67,7 +67,13 @@ if(TARGET forest_dubins)
     COMMAND forest_dubins --size 40 --trees 12 --rho 3 --time 0.3 --backend parallel --quiet
             --svg ${fd_out}.svg --json ${fd_out}.json)
   set_tests_properties(forest_dubins_small PROPERTIES TIMEOUT 60
-    PASS_REGULAR_EXPRESSION "path re-checked +[0-9]+ states, minimum clearance [0-9.]+ m \\(margin 0.000 m\\): ok.*wrote +.*\\.json")
+    PASS_REGULAR_EXPRESSION "planning time +[0-9.]+ s \\(after a warm-up of [0-9.]+ ms, not counted\\).*path re-checked +[0-9]+ states, minimum clearance [0-9.]+ m \\(margin 0.000 m\\): ok.*wrote +.*\\.json")
+  # Without the warm-up the first round pays the one-time costs; the run must still succeed.
+  add_test(NAME forest_dubins_no_warm_up
+    COMMAND forest_dubins --size 40 --trees 12 --rho 3 --time 0.2 --backend parallel --quiet --no-warm-up
+            --svg "" --json "")
+  set_tests_properties(forest_dubins_no_warm_up PROPERTIES TIMEOUT 60
+    PASS_REGULAR_EXPRESSION "planning time +[0-9.]+ s \\(no warm-up: .*path re-checked .*: ok")
   add_test(NAME forest_dubins_help COMMAND forest_dubins --help)
   set_tests_properties(forest_dubins_help PROPERTIES PASS_REGULAR_EXPRESSION "--scenario.*--seed.*--planner.*--backend.*--time")
   gto_tool_bad_input(forest_dubins planner "unknown planner 'rrt' \\(batch-prm, batch-rrtstar\\)" --planner rrt)
