@@ -80,8 +80,10 @@ struct CudaBackend::Impl {
   struct ShapeKey {
     bool isFloat = false;
     int n = 0, filterCap = 0, threads = 0;
+    bool globalWork = false;
     bool operator==(const ShapeKey& o) const {
-      return isFloat == o.isFloat && n == o.n && filterCap == o.filterCap && threads == o.threads;
+      return isFloat == o.isFloat && n == o.n && filterCap == o.filterCap && threads == o.threads &&
+             globalWork == o.globalWork;
     }
   };
   ShapeKey shapeKey;
@@ -89,11 +91,11 @@ struct CudaBackend::Impl {
   int sms = 0;
 
   template <typename T>
-  const cuda::DubinsKernelShape& shapeFor(int n, int filterCap, int threads) {
-    const ShapeKey key{std::is_same<T, float>::value, n, filterCap, threads};
+  const cuda::DubinsKernelShape& shapeFor(int n, int filterCap, int threads, bool globalWork) {
+    const ShapeKey key{std::is_same<T, float>::value, n, filterCap, threads, globalWork};
     if (cachedShape.threads == 0 || !(key == shapeKey)) {
       cachedShape = cuda::DubinsKernelShape();  // invalid until the queries succeed
-      const cuda::DubinsKernelShape s = cuda::dubinsKernelShape<T>(n, filterCap, threads);
+      const cuda::DubinsKernelShape s = cuda::dubinsKernelShape<T>(n, filterCap, threads, globalWork);
       cachedShape = s;
       shapeKey = key;
     }
@@ -113,7 +115,7 @@ struct CudaBackend::Impl {
 
   template <typename T>
   void solve(Span<const EdgeQuery> edges, Span<const DubinsCar> cars, const SolveOptions& opt,
-             std::size_t chunkStarts, int blockThreads, EdgeResult* out);
+             std::size_t chunkStarts, int blockThreads, bool globalWork, EdgeResult* out);
 };
 
 int CudaBackend::deviceCount() {
@@ -160,8 +162,10 @@ CudaKernelInfo CudaBackend::kernelInfo(const SolveOptions& opt) {
   GTO_CUDA_CHECK(cudaSetDevice(impl_->device));
   const bool isFloat = opt.precision == Precision::kFloat;
   const cuda::DubinsKernelShape s =
-      isFloat ? impl_->shapeFor<float>(opt.intervals, dubinsBlockOptions<float>(opt).filterCap, blockThreads_)
-              : impl_->shapeFor<double>(opt.intervals, dubinsBlockOptions<double>(opt).filterCap, blockThreads_);
+      isFloat ? impl_->shapeFor<float>(opt.intervals, dubinsBlockOptions<float>(opt).filterCap, blockThreads_,
+                                       globalWorkspace_)
+              : impl_->shapeFor<double>(opt.intervals, dubinsBlockOptions<double>(opt).filterCap, blockThreads_,
+                                        globalWorkspace_);
   CudaKernelInfo info;
   info.threads = s.threads;
   info.workBytes = s.workBytes;
@@ -180,9 +184,9 @@ std::vector<EdgeResult> CudaBackend::solve(Span<const EdgeQuery> edges, Span<con
   const std::lock_guard<std::mutex> turn(mutex_);
   GTO_CUDA_CHECK(cudaSetDevice(impl_->device));
   if (opt.precision == Precision::kFloat)
-    impl_->solve<float>(edges, cars, opt, chunkStarts_, blockThreads_, out.data());
+    impl_->solve<float>(edges, cars, opt, chunkStarts_, blockThreads_, globalWorkspace_, out.data());
   else
-    impl_->solve<double>(edges, cars, opt, chunkStarts_, blockThreads_, out.data());
+    impl_->solve<double>(edges, cars, opt, chunkStarts_, blockThreads_, globalWorkspace_, out.data());
   return out;
 }
 
@@ -192,6 +196,11 @@ void CudaBackend::setBlockThreads(int threads) {
                                 "): 0 or a multiple of 32 in 32..256");
   const std::lock_guard<std::mutex> turn(mutex_);
   blockThreads_ = threads;
+}
+
+void CudaBackend::setGlobalWorkspace(bool on) {
+  const std::lock_guard<std::mutex> turn(mutex_);
+  globalWorkspace_ = on;
 }
 
 CudaSolveTimings CudaBackend::lastTimings() {
@@ -207,7 +216,7 @@ std::future<std::vector<EdgeResult>> CudaBackend::submit(std::vector<EdgeQuery> 
 
 template <typename T>
 void CudaBackend::Impl::solve(Span<const EdgeQuery> edges, Span<const DubinsCar> cars, const SolveOptions& opt,
-                              std::size_t chunkStarts, int blockThreads, EdgeResult* out) {
+                              std::size_t chunkStarts, int blockThreads, bool globalWork, EdgeResult* out) {
   // A call that threw may have left chunks in flight: wait for them and drop them.
   for (Slot& slot : slots) {
     if (!slot.busy) continue;
@@ -216,7 +225,7 @@ void CudaBackend::Impl::solve(Span<const EdgeQuery> edges, Span<const DubinsCar>
   }
   const int n = opt.intervals;
   const DubinsBlockOptions<T> bopt = dubinsBlockOptions<T>(opt);
-  const cuda::DubinsKernelShape shape = shapeFor<T>(n, bopt.filterCap, blockThreads);
+  const cuda::DubinsKernelShape shape = shapeFor<T>(n, bopt.filterCap, blockThreads, globalWork);
   // Chunks of at most ~256 MB of buffers (or what was asked), whole edges each.
   const ChunkLayout<T> one(1, n);
   if (chunkStarts == 0)

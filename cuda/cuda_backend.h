@@ -78,6 +78,10 @@ class CudaBackend final : public SteerBackend {
   /// backends order their reductions by the default, so other values agree with them only
   /// to rounding, not bit for bit. Throws std::invalid_argument outside 0, 32..256 by 32.
   void setBlockThreads(int threads);
+  /// Keeps the solver's workspace in global memory (cached in L1) even where it fits in shared
+  /// memory, so that registers alone bound the resident blocks. For tuning: same algorithm and
+  /// layout, so results are bit-identical either way; off (the default) puts it in shared memory.
+  void setGlobalWorkspace(bool on);
 
   /// Number of usable CUDA devices (0 without GPU or driver; never throws).
   static int deviceCount();
@@ -88,6 +92,7 @@ class CudaBackend final : public SteerBackend {
   std::mutex mutex_;
   std::size_t chunkStarts_ = 0;
   int blockThreads_ = 0;
+  bool globalWorkspace_ = false;
 };
 
 }  // namespace gto

@@ -48,10 +48,22 @@ __global__ void __launch_bounds__(256, 1) dubinsSolveKernel(const DubinsKernelAr
 /// and its use (the occupancy query, the launch).
 std::mutex smemLimitMutex;
 
+/// The kernel's shared-memory limit and carveout for a shape (call under smemLimitMutex).
+/// With the workspace in global memory the carveout asks for the most L1 cache, which holds
+/// the workspace; with it in shared memory the driver picks (it must fit the blocks).
+template <typename T>
+void setKernelMemoryFor(const DubinsKernelShape& s) {
+  if (s.shared)
+    GTO_CUDA_CHECK(cudaFuncSetAttribute(dubinsSolveKernel<T>, cudaFuncAttributeMaxDynamicSharedMemorySize,
+                                        int(s.workBytes)));
+  GTO_CUDA_CHECK(cudaFuncSetAttribute(dubinsSolveKernel<T>, cudaFuncAttributePreferredSharedMemoryCarveout,
+                                      s.shared ? int(cudaSharedmemCarveoutDefault) : int(cudaSharedmemCarveoutMaxL1)));
+}
+
 }  // namespace
 
 template <typename T>
-DubinsKernelShape dubinsKernelShape(int n, int filterCap, int threads) {
+DubinsKernelShape dubinsKernelShape(int n, int filterCap, int threads, bool globalWork) {
   DubinsKernelShape s;
   s.threads = threads > 0 ? threads : dubinsBlockThreads(n);
   s.workBytes = DubinsBlockWork<T>::layout(nullptr, n, s.threads, filterCap, nullptr);
@@ -62,11 +74,10 @@ DubinsKernelShape dubinsKernelShape(int n, int filterCap, int threads) {
   GTO_CUDA_CHECK(cudaFuncGetAttributes(&attr, dubinsSolveKernel<T>));
   s.registers = attr.numRegs;
   s.localBytes = attr.localSizeBytes;
-  s.shared = s.workBytes + attr.sharedSizeBytes <= std::size_t(optin);
+  s.shared = !globalWork && s.workBytes + attr.sharedSizeBytes <= std::size_t(optin);
   const std::size_t dyn = s.shared ? s.workBytes : 0;
-  const std::lock_guard<std::mutex> turn(smemLimitMutex);  // the query below reads the limit
-  if (s.shared)
-    GTO_CUDA_CHECK(cudaFuncSetAttribute(dubinsSolveKernel<T>, cudaFuncAttributeMaxDynamicSharedMemorySize, int(dyn)));
+  const std::lock_guard<std::mutex> turn(smemLimitMutex);  // the query below reads the limits
+  setKernelMemoryFor<T>(s);
   GTO_CUDA_CHECK(cudaOccupancyMaxActiveBlocksPerMultiprocessor(&s.blocksPerSm, dubinsSolveKernel<T>, s.threads, dyn));
   return s;
 }
@@ -87,15 +98,13 @@ void launchDubinsKernel(const DubinsKernelArgs<T>& a, const DubinsKernelShape& s
   // from another thread between the two calls below (the lock is held while the launch is
   // queued, not while it runs).
   const std::lock_guard<std::mutex> turn(smemLimitMutex);
-  if (shape.shared)
-    GTO_CUDA_CHECK(cudaFuncSetAttribute(dubinsSolveKernel<T>, cudaFuncAttributeMaxDynamicSharedMemorySize,
-                                        int(shape.workBytes)));
+  setKernelMemoryFor<T>(shape);
   dubinsSolveKernel<T><<<grid, shape.threads, shape.shared ? shape.workBytes : 0, stream>>>(a);
   GTO_CUDA_CHECK(cudaGetLastError());
 }
 
-template DubinsKernelShape dubinsKernelShape<double>(int, int, int);
-template DubinsKernelShape dubinsKernelShape<float>(int, int, int);
+template DubinsKernelShape dubinsKernelShape<double>(int, int, int, bool);
+template DubinsKernelShape dubinsKernelShape<float>(int, int, int, bool);
 template void launchDubinsKernel<double>(const DubinsKernelArgs<double>&, const DubinsKernelShape&, cudaStream_t);
 template void launchDubinsKernel<float>(const DubinsKernelArgs<float>&, const DubinsKernelShape&, cudaStream_t);
 

@@ -47,9 +47,10 @@ struct DubinsKernelShape {
 };
 
 /// The shape of launches for n intervals on the current device (sets the kernel's shared
-/// memory attribute when the workspace fits); threads = 0: dubinsBlockThreads(n).
+/// memory attribute when the workspace fits); threads = 0: dubinsBlockThreads(n);
+/// globalWork: the workspace in global memory even where it fits in shared memory.
 template <typename T>
-DubinsKernelShape dubinsKernelShape(int n, int filterCap, int threads = 0);
+DubinsKernelShape dubinsKernelShape(int n, int filterCap, int threads = 0, bool globalWork = false);
 
 /// Launches the kernel for a.count problems on stream with shape (the kernel's shared-memory
 /// limit set to the shape's; grid chosen here:

@@ -175,6 +175,7 @@ int main(int argc, char** argv) try {
   int reps = 5, starts = gto::kMaxStarts, batchN = 200, pairsFig2 = 10;
   bool dubinsWarm = false;
   int latencyBatch = 1000, latencyN = 32, latencyReps = 0, cudaThreads = 0;
+  bool cudaGlobalWork = false;
   unsigned seed = 1, threads = 0;
   po::options_description desc(
       "bench_trajopt: runtime of the batched Dubins collocation solver per backend (the seed's figures 1-3).\n"
@@ -199,6 +200,8 @@ int main(int argc, char** argv) try {
       ("latency-intervals", po::value(&latencyN)->default_value(latencyN), "N of the latency run")
       ("cuda-threads", po::value(&cudaThreads)->default_value(cudaThreads),
        "threads per block of the cuda backend (0: its default; tuning only)")
+      ("cuda-global-workspace", po::bool_switch(&cudaGlobalWork),
+       "the cuda backend's solver workspace in global memory even where it fits in shared memory (tuning only)")
       ("json", po::value(&json), "write results to this JSON file")
       ("label", po::value(&label), "free text stored in the JSON (e.g. the commit)");
   po::variables_map vm;
@@ -236,7 +239,10 @@ int main(int argc, char** argv) try {
       try {
         bes.push_back(gto::demo::makeBackend(name, threads));
 #ifdef GTO_HAVE_CUDA_BACKEND
-        if (auto* cu = dynamic_cast<gto::CudaBackend*>(bes.back().get())) cu->setBlockThreads(cudaThreads);
+        if (auto* cu = dynamic_cast<gto::CudaBackend*>(bes.back().get())) {
+          cu->setBlockThreads(cudaThreads);
+          cu->setGlobalWorkspace(cudaGlobalWork);
+        }
 #endif
       } catch (const std::invalid_argument& e) {
         throw UsageError{e.what()};
@@ -314,6 +320,7 @@ int main(int argc, char** argv) try {
       j["seed"] = seed;
       j["gpu"] = gpuName;
       j["cuda_threads"] = cudaThreads;
+      j["cuda_global_workspace"] = cudaGlobalWork;
       j["kernels"] = kernels;
       for (const auto& l : latencies)
         j["latency"].push_back({{"backend", l.backend}, {"intervals", l.intervals}, {"batch", l.batch},

@@ -123,6 +123,49 @@ TEST(CudaBackend, TwoBackendsWithDifferentNShareTheKernel) {
   expectBitIdentical(firstNarrow, lastNarrow);
 }
 
+// The workspace forced into global memory at N where it fits in shared memory: the same
+// algorithm on the same layout, so the answers are those of the shared-memory launch bit for
+// bit; registers then bound the resident blocks, so there are at least as many. A backend on
+// another thread keeps launching with its workspace in shared memory meanwhile (the kernel's
+// carveout and limit are set per launch).
+TEST(CudaBackend, GlobalWorkspaceOnRequestIsBitIdentical) {
+  GTO_REQUIRE_GPU();
+  gto::CudaBackend shared, global;
+  global.setGlobalWorkspace(true);
+  auto qs = gto::test::randomPairs(40, 777u, 2.0);
+  for (std::size_t i = 0; i < qs.size(); i += 4) qs[i].car = 1;
+  for (int n : {16, 33}) {
+    for (auto prec : {gto::Precision::kFloat, gto::Precision::kDouble}) {
+      gto::SolveOptions opt;
+      opt.intervals = n;
+      opt.precision = prec;
+      opt.starts = 2;
+      opt.dubinsWarmStart = true;
+      const auto si = shared.kernelInfo(opt), gi = global.kernelInfo(opt);
+      ASSERT_TRUE(si.sharedWorkspace) << n;
+      ASSERT_FALSE(gi.sharedWorkspace) << n;
+      EXPECT_EQ(si.workBytes, gi.workBytes);
+      EXPECT_GE(gi.blocksPerSm, si.blocksPerSm) << n;
+      std::printf("N = %d %s: %d blocks/SM with the workspace in shared memory, %d in global memory\n", n,
+                  prec == gto::Precision::kFloat ? "float" : "double", si.blocksPerSm, gi.blocksPerSm);
+      const auto a = shared.solve(qs, kCars, opt);
+      std::vector<EdgeResult> b;
+      std::thread other([&] { b = global.solve(qs, kCars, opt); });
+      const auto c = shared.solve(qs, kCars, opt);
+      other.join();
+      expectBitIdentical(a, b);
+      expectBitIdentical(a, c);
+      int converged = 0;
+      for (const auto& r : b) converged += r.status == EdgeStatus::kConverged;
+      EXPECT_GE(converged, int(qs.size()) * 9 / 10);  // real answers, not a shared failure
+    }
+  }
+  global.setGlobalWorkspace(false);
+  gto::SolveOptions opt;
+  opt.intervals = 16;
+  EXPECT_TRUE(global.kernelInfo(opt).sharedWorkspace);
+}
+
 // Small enough for compute-sanitizer's memcheck, racecheck and synccheck: odd N with fewer
 // knots than threads and more, float and double, and the global-memory workspace.
 TEST(CudaBackend, SmallBatchForSanitizers) {
