@@ -131,6 +131,7 @@ TEST(CudaBackend, TwoBackendsWithDifferentNShareTheKernel) {
 TEST(CudaBackend, GlobalWorkspaceOnRequestIsBitIdentical) {
   GTO_REQUIRE_GPU();
   gto::CudaBackend shared, global;
+  gto::CpuParallelBackend cpu;
   global.setGlobalWorkspace(true);
   auto qs = gto::test::randomPairs(40, 777u, 2.0);
   for (std::size_t i = 0; i < qs.size(); i += 4) qs[i].car = 1;
@@ -155,6 +156,9 @@ TEST(CudaBackend, GlobalWorkspaceOnRequestIsBitIdentical) {
       other.join();
       expectBitIdentical(a, b);
       expectBitIdentical(a, c);
+      // And against the CPU, independently of both GPU placements.
+      expectAgree(b, cpu.solve(qs, kCars, opt), prec == gto::Precision::kFloat ? 1e-4 : 1e-9,
+                  "global workspace N = " + std::to_string(n));
       int converged = 0;
       for (const auto& r : b) converged += r.status == EdgeStatus::kConverged;
       EXPECT_GE(converged, int(qs.size()) * 9 / 10);  // real answers, not a shared failure
