@@ -114,7 +114,7 @@ TEST(DubinsBlockSolver, WorkspaceLayoutIsAlignedAndDisjoint) {
                                     {w.U, k * sizeof(*w.U)},      {w.P, k * sizeof(*w.P)},
                                     {w.r, k * sizeof(*w.r)},      {w.bcol, k * sizeof(*w.bcol)},
                                     {w.rhs0, k * sizeof(*w.rhs0)}, {w.jac, j * sizeof(*w.jac)},
-                                    {w.hp, j * sizeof(*w.hp)},    {w.w, k * sizeof(*w.w)},
+                                    {w.hk, k * sizeof(*w.hk)},    {w.w, k * sizeof(*w.w)},
                                     {w.wt, k * sizeof(*w.wt)},    {w.dw, k * sizeof(*w.dw)},
                                     {w.socW, k * sizeof(*w.socW)}, {w.gw, k * sizeof(*w.gw)},
                                     {w.zl, k * sizeof(*w.zl)},    {w.zu, k * sizeof(*w.zu)},
@@ -134,26 +134,32 @@ TEST(DubinsBlockSolver, WorkspaceLayoutIsAlignedAndDisjoint) {
         EXPECT_TRUE(pa + ranges[a].size <= pb || pb + ranges[b].size <= pa) << "arrays " << a << ", " << b;
       }
     }
-    // The elimination scratch may overlap only the arrays that are dead during factor().
-    const auto* pe = reinterpret_cast<const unsigned char*>(w.elim);
-    const std::size_t eSize = std::size_t(gto::DubinsBlockWork<double>::elimCount(n)) * sizeof(*w.elim);
-    EXPECT_EQ(reinterpret_cast<std::uintptr_t>(pe) % 16, 0u);
-    EXPECT_GE(pe, base);
-    EXPECT_LE(pe + eSize, base + bytes);
+    // The elimination scratch and the Hessian tails may overlap only the arrays that are
+    // dead while they are used (during factor(), during evaluate()).
     const std::vector<const void*> dead{w.wt, w.dw, w.socW, w.dzl, w.dzu, w.dl, w.lamSoc, w.socC};
-    for (const Range& r : ranges) {
-      const auto* pr = static_cast<const unsigned char*>(r.p);
-      const bool overlaps = !(pe + eSize <= pr || pr + r.size <= pe);
-      const bool isDead = std::find(dead.begin(), dead.end(), r.p) != dead.end();
-      if (!isDead) {
-        EXPECT_FALSE(overlaps) << "elimination scratch overlaps a live array, n = " << n;
+    const std::vector<Range> scratch{
+        {w.elim, std::size_t(gto::DubinsBlockWork<double>::elimCount(n)) * sizeof(*w.elim)},
+        {w.tail, j * sizeof(*w.tail)}};
+    for (const Range& sc : scratch) {
+      const auto* pe = static_cast<const unsigned char*>(sc.p);
+      EXPECT_EQ(reinterpret_cast<std::uintptr_t>(pe) % 16, 0u);
+      EXPECT_GE(pe, base);
+      EXPECT_LE(pe + sc.size, base + bytes);
+      for (const Range& r : ranges) {
+        const auto* pr = static_cast<const unsigned char*>(r.p);
+        const bool overlaps = !(pe + sc.size <= pr || pr + r.size <= pe);
+        const bool isDead = std::find(dead.begin(), dead.end(), r.p) != dead.end();
+        if (!isDead) {
+          EXPECT_FALSE(overlaps) << "scratch overlaps a live array, n = " << n;
+        }
       }
     }
   }
 }
 
 // Aliasing the elimination scratch costs no bytes once n is moderate: the dead arrays
-// (23 scalars a knot) cover (n + 1) / 2 entries of 44 scalars.
+// (23 scalars a knot) cover (n + 1) / 2 entries of 44 scalars, and the n Hessian tails of
+// 14 scalars.
 TEST(DubinsBlockSolver, EliminationScratchAddsNoWorkspaceFromN8) {
   for (int n : {8, 16, 32, 37, 200, 1024}) {
     const int threads = gto::dubinsBlockThreads(n);
@@ -165,6 +171,8 @@ TEST(DubinsBlockSolver, EliminationScratchAddsNoWorkspaceFromN8) {
     const auto* socCEnd = reinterpret_cast<const unsigned char*>(w.socC + n);
     const auto* elimEnd = reinterpret_cast<const unsigned char*>(w.elim + gto::DubinsBlockWork<float>::elimCount(n));
     EXPECT_LE(elimEnd, socCEnd) << "n = " << n;
+    const auto* tailEnd = reinterpret_cast<const unsigned char*>(w.tail + n);
+    EXPECT_LE(tailEnd, socCEnd) << "n = " << n;
   }
 }
 

@@ -1,10 +1,12 @@
 // The interval's Jacobian and multiplier-weighted Hessian against central finite
 // differences of the defects, at seeded random points (never zeros), float and double.
 #include "gto/colloc/dubins_interval.h"
+#include "gto/colloc/dubins_block_solver.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <random>
 
 namespace {
@@ -155,6 +157,46 @@ TEST(DubinsIntervalCost, GradientAndHessianMatchFiniteDifferences) {
       }
     }
   }
+}
+
+// The block solver stores only the Jacobian's point-dependent entries and the upper
+// triangle of the knot blocks of the Hessian: both must give back exactly what
+// dubinsInterval computed, at random points, in both precisions, with a scaled h column.
+template <typename T>
+void checkCompactStorage(std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> mult(-3.0, 3.0), scale(0.2, 1.8);
+  for (int trial = 0; trial < 300; ++trial) {
+    const auto z = randomPoint<T>(rng);
+    const gto::Vector<T, 3> lam(T(mult(rng)), T(mult(rng)), T(mult(rng)));
+    DubinsIntervalEval<T> ev;
+    gto::dubinsInterval(z, &lam, ev);
+    const T sj = T(scale(rng));
+    for (int r = 0; r < 3; ++r) ev.jac(r, 8) *= sj;
+    const auto back = gto::DubinsJacobianVarying<T>::pack(ev.jac).full();
+    for (int i = 0; i < 3 * kDubinsLocalVars; ++i) ASSERT_EQ(back[i], ev.jac[i]) << "trial " << trial << " entry " << i;
+    for (bool chord : {false, true}) {
+      auto hess = ev.hess;
+      if (chord) {
+        gto::DubinsCostEval<T> ce;
+        gto::dubinsIntervalCost(true, z, true, ce);
+        hess = hess + ce.hess;
+      }
+      const auto a = gto::DubinsSym4<T>::template upperOf<0>(hess);
+      const auto b = gto::DubinsSym4<T>::template upperOf<4>(hess);
+      for (int r = 0; r < 4; ++r) {
+        for (int c = 0; c < 4; ++c) {
+          ASSERT_EQ(a.at(r, c), hess(r, c)) << "trial " << trial << " (" << r << "," << c << ")";
+          ASSERT_EQ(b.at(r, c), hess(4 + r, 4 + c)) << "trial " << trial << " (" << r << "," << c << ")";
+        }
+      }
+    }
+  }
+}
+
+TEST(DubinsInterval, CompactJacobianAndSymmetricBlocksAreExact) {
+  checkCompactStorage<double>(41);
+  checkCompactStorage<float>(43);
 }
 
 }  // namespace

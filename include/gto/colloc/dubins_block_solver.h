@@ -121,14 +121,44 @@ struct DubinsBlockResult {
   T zh = T(0);          ///< final multiplier of h >= hMin
 };
 
-/// The parts of an interval's Hessian (of lambda^T c plus the cost) the KKT blocks take.
+/// A symmetric 4 x 4 matrix by its upper triangle, row by row (10 entries).
 template <typename T>
-struct DubinsHessParts {
-  Matrix<T, 4, 4> a;    ///< d2/dw_j^2: into D_j
-  Matrix<T, 4, 4> b;    ///< d2/dw_{j+1}^2: into D_{j+1}
-  Matrix<T, 4, 4> c;    ///< d2/dw_{j+1} dw_j: L_{j+1}
-  Vector<T, 4> hb0;     ///< d2/dw_j dh: border of block j
-  Vector<T, 4> hb1;     ///< d2/dw_{j+1} dh: border of block j+1
+struct DubinsSym4 {
+  T v[10];  ///< (0,0) (0,1) (0,2) (0,3) (1,1) (1,2) (1,3) (2,2) (2,3) (3,3)
+
+  /// Index of entry (r, c), r <= c, in v (resolved at compile time in unrolled loops).
+  GTO_HD_INLINE static constexpr int index(int r, int c) { return r * 4 - r * (r - 1) / 2 + (c - r); }
+  /// Entry (r, c) of the matrix, either triangle.
+  GTO_HD_INLINE T at(int r, int c) const { return r <= c ? v[index(r, c)] : v[index(c, r)]; }
+  /// The upper triangle of the 4 x 4 block of m at (R0, R0); the block is symmetric.
+  template <int R0, int M>
+  GTO_HD_INLINE static DubinsSym4 upperOf(const Matrix<T, M, M>& m) {
+    DubinsSym4 s;
+    GTO_UNROLL
+    for (int r = 0; r < 4; ++r) {
+      GTO_UNROLL
+      for (int c = r; c < 4; ++c) s.v[index(r, c)] = m(R0 + r, R0 + c);
+    }
+    return s;
+  }
+};
+
+/// What KKT block k takes from the Hessian of lambda^T c + f at the iterate, summed over
+/// its two intervals (k - 1 and k) in the order the assembly of the whole parts did: the
+/// knot block d2/dw_k^2, the border d2/dw_k dh and the coupling d2/dw_k dw_{k-1}.
+template <typename T>
+struct DubinsKnotHess {
+  DubinsSym4<T> s;   ///< d2/dw_k^2 (interval k - 1's part, then interval k's)
+  Vector<T, 4> hb;   ///< d2/dw_k dh, likewise
+  Matrix<T, 4, 4> c;  ///< d2/dw_k dw_{k-1} (interval k - 1): L_k's knot rows
+};
+
+/// Interval j's share of knot j + 1's DubinsKnotHess, kept between the interval phase and
+/// the knot phase of evaluate() (in the bytes of arrays that are dead then).
+template <typename T>
+struct DubinsHessTail {
+  DubinsSym4<T> s;  ///< d2/dw_{j+1}^2 of interval j
+  Vector<T, 4> hb;  ///< d2/dw_{j+1} dh of interval j
 };
 
 /// What the cyclic reduction keeps of an eliminated block o for its level's kept-block
@@ -163,8 +193,8 @@ struct DubinsBlockWork {
   Vector<T, 3>* lamSoc = nullptr;  ///< their corrected step
   Vector<T, 3>* c = nullptr;       ///< defects at the iterate
   Vector<T, 3>* socC = nullptr;    ///< defects at the last trial point
-  Matrix<T, 3, kDubinsLocalVars>* jac = nullptr;  ///< defect Jacobians at the iterate
-  DubinsHessParts<T>* hp = nullptr;               ///< Hessian parts at the iterate
+  DubinsJacobianVarying<T>* jac = nullptr;  ///< defect Jacobians at the iterate (point-dependent entries)
+  DubinsKnotHess<T>* hk = nullptr;          ///< Hessian parts at the iterate, per KKT block
   Coupling* L = nullptr;  ///< coupling of block k with its left neighbour's w (reduced in place)
   Coupling* U = nullptr;  ///< block k's right neighbour's L (its transpose couples them), kept at elimination
   /// Diagonal block k: assembled into P[k].storage(), reduced there while block k is kept,
@@ -180,6 +210,9 @@ struct DubinsBlockWork {
   /// written after factor() (by solveStep, boundSteps, trial, the correction) before they
   /// are read, so the reduction costs no shared memory of its own.
   DubinsElimScratch<T>* elim = nullptr;
+  /// n entries, used only inside evaluate() with the Hessian, over the same dead arrays
+  /// (all of them dead at the iterate, where that evaluation is made).
+  DubinsHessTail<T>* tail = nullptr;
 
   /// Entries of elim: the most blocks one level eliminates.
   GTO_HD_INLINE static int elimCount(int n) { return (n + 1) / 2; }
@@ -203,7 +236,7 @@ struct DubinsBlockWork {
     take(w.bcol, k);
     take(w.rhs0, k);
     take(w.jac, j);
-    take(w.hp, j);
+    take(w.hk, k);
     take(w.w, k);
     take(w.gw, k);
     take(w.zl, k);
@@ -222,9 +255,13 @@ struct DubinsBlockWork {
     take(w.lamSoc, j);
     take(w.socC, j);
     const std::size_t deadEnd = off;
+    std::size_t end = deadEnd;
     off = dead;
     take(w.elim, std::size_t(elimCount(n)));
-    if (off < deadEnd) off = deadEnd;
+    end = off > end ? off : end;
+    off = dead;
+    take(w.tail, j);
+    off = off > end ? off : end;
     take(w.partial, std::size_t(threads) * kDubinsReduceWidth);
     take(w.filter, 2 * std::size_t(filterCap));
     if (out != nullptr) *out = w;
@@ -455,11 +492,11 @@ class DubinsBlockSolver {
   // ---- evaluation ----
 
   /// Defects and Jacobians at (w, h) into c, jac; with hess, the Hessian parts of
-  /// lam^T c + f into hp. Returns the sum of the h-h Hessian entries (with hess).
+  /// lam^T c + f into hk (through tail). Returns the sum of the h-h Hessian entries (with hess).
   GTO_HD T evaluate(const Vector<T, 4>* w, bool hess) {
     const T h = h_;
     const bool chordCost = chord();
-    return sum<1>(n_, [&](int j) {
+    const T hSum = sum<1>(n_, [&](int j) {
       DubinsIntervalEval<T> ev;
       const T sj = scaleOf(j);
       dubinsInterval(localVars(w[j], w[j + 1], sj * h), hess ? &wk_.lam[j] : static_cast<const Vector<T, 3>*>(nullptr),
@@ -468,7 +505,7 @@ class DubinsBlockSolver {
       GTO_UNROLL
       for (int r = 0; r < 3; ++r) ev.jac(r, 8) *= sj;
       wk_.c[j] = ev.c;
-      wk_.jac[j] = ev.jac;
+      wk_.jac[j] = DubinsJacobianVarying<T>::pack(ev.jac);
       Vector<T, 1> h88(T(0));
       if (!hess) return h88;
       if (chordCost) {
@@ -476,15 +513,43 @@ class DubinsBlockSolver {
         dubinsIntervalCost(true, localVars(w[j], w[j + 1], h), true, ce);
         ev.hess = ev.hess + ce.hess;  // no h entries: the chord does not depend on h
       }
-      DubinsHessParts<T>& p = wk_.hp[j];
-      p.a = ev.hess.template block<0, 0, 4, 4>();
-      p.b = ev.hess.template block<4, 4, 4, 4>();
-      p.c = ev.hess.template block<4, 0, 4, 4>();
-      p.hb0 = sj * ev.hess.template block<0, 8, 4, 1>();
-      p.hb1 = sj * ev.hess.template block<4, 8, 4, 1>();
+      // Knot j's parts stay in its slot until the knot phase below adds them to interval
+      // j - 1's; knot j + 1's coupling is interval j's alone.
+      DubinsKnotHess<T>& own = wk_.hk[j];
+      own.s = DubinsSym4<T>::template upperOf<0>(ev.hess);
+      own.hb = sj * ev.hess.template block<0, 8, 4, 1>();
+      wk_.hk[j + 1].c = ev.hess.template block<4, 0, 4, 4>();
+      DubinsHessTail<T>& tail = wk_.tail[j];
+      tail.s = DubinsSym4<T>::template upperOf<4>(ev.hess);
+      tail.hb = sj * ev.hess.template block<4, 8, 4, 1>();
       h88[0] = sj * sj * ev.hess(8, 8);
       return h88;
     })[0];
+    if (!hess) return hSum;
+    // Each knot's sum: interval k - 1's part first, then interval k's, each added to zero
+    // as the assembly of the separate parts did (the same roundings, signed zeros included).
+    const int n = n_;
+    ex_.forEach(n + 1, [&](int k) {
+      DubinsKnotHess<T>& hk = wk_.hk[k];
+      DubinsSym4<T> s;
+      Vector<T, 4> hb = Vector<T, 4>::zero();
+      GTO_UNROLL
+      for (int i = 0; i < 10; ++i) s.v[i] = T(0);
+      if (k > 0) {
+        const DubinsHessTail<T>& left = wk_.tail[k - 1];
+        GTO_UNROLL
+        for (int i = 0; i < 10; ++i) s.v[i] += left.s.v[i];
+        hb = hb + left.hb;
+      }
+      if (k < n) {
+        GTO_UNROLL
+        for (int i = 0; i < 10; ++i) s.v[i] += hk.s.v[i];
+        hb = hb + hk.hb;
+      }
+      hk.s = s;
+      hk.hb = hb;
+    });
+    return hSum;
   }
 
   /// Objective at (w, h).
@@ -514,7 +579,7 @@ class DubinsBlockSolver {
           g = g + ce.grad.template segment<4, 4>();
         }
         if (withV) {
-          const Vector<T, kDubinsLocalVars> jt = wk_.jac[j].transpose() * v[j];
+          const Vector<T, kDubinsLocalVars> jt = wk_.jac[j].full().transpose() * v[j];
           g = g + jt.template segment<4, 4>();
         }
       }
@@ -530,7 +595,7 @@ class DubinsBlockSolver {
           }
         }
         if (withV) {
-          const Vector<T, kDubinsLocalVars> jt = wk_.jac[j].transpose() * v[j];
+          const Vector<T, kDubinsLocalVars> jt = wk_.jac[j].full().transpose() * v[j];
           g = g + jt.template segment<0, 4>();
           gh[0] += jt.template ve<8>();
         }
@@ -598,7 +663,7 @@ class DubinsBlockSolver {
       D = Block::zero();
       L = Coupling::zero();
       if (k > 0) {
-        const Matrix<T, 3, kDubinsLocalVars>& J = wk_.jac[k - 1];
+        const Matrix<T, 3, kDubinsLocalVars> J = wk_.jac[k - 1].full();
         GTO_UNROLL
         for (int r = 0; r < 3; ++r) {
           GTO_UNROLL
@@ -610,25 +675,22 @@ class DubinsBlockSolver {
           b[r] = J(r, 8);
         }
         if (!ls) {
-          const DubinsHessParts<T>& p = wk_.hp[k - 1];
+          const Matrix<T, 4, 4>& hc = wk_.hk[k].c;
           GTO_UNROLL
           for (int r = 0; r < 4; ++r) {
             GTO_UNROLL
-            for (int c = 0; c < 4; ++c) {
-              D(3 + r, 3 + c) += p.b(r, c);
-              L(3 + r, c) = p.c(r, c);
-            }
-            b[3 + r] += p.hb1[r];
+            for (int c = 0; c < 4; ++c) L(3 + r, c) = hc(r, c);
           }
         }
       }
-      if (k < n && !ls) {
-        const DubinsHessParts<T>& p = wk_.hp[k];
+      if (!ls) {
+        // The knot rows had only zeros so far: the sum of the parts is the entry.
+        const DubinsKnotHess<T>& hk = wk_.hk[k];
         GTO_UNROLL
         for (int r = 0; r < 4; ++r) {
           GTO_UNROLL
-          for (int c = 0; c < 4; ++c) D(3 + r, 3 + c) += p.a(r, c);
-          b[3 + r] += p.hb0[r];
+          for (int c = 0; c < 4; ++c) D(3 + r, 3 + c) = hk.s.at(r, c);
+          b[3 + r] = hk.hb[r];
         }
       }
       const T u = wk_.w[k].template ve<3>();

@@ -128,6 +128,45 @@ GTO_HD_INLINE void dubinsInterval(const Vector<T, kDubinsLocalVars>& z,
   H.template me<8, 6>() = H.template me<6, 8>();
 }
 
+/// The 13 entries of an interval's defect Jacobian that depend on the point (the (th, u, h)
+/// columns of c_x and c_y, the (u, h) columns of c_t); the other 14 are the constants and
+/// zeros dubinsInterval writes. Storing only these saves 56 of 108 bytes an interval in
+/// float, where the workspace lives in shared memory and decides how many edges fit on an SM.
+template <typename T>
+struct DubinsJacobianVarying {
+  static constexpr int kCount = 13;  ///< stored entries
+  T v[kCount];                       ///< row 0: cols 2 3 6 7 8; row 1: the same; row 2: 3 7 8
+
+  /// Row of stored entry i.
+  GTO_HD_INLINE static constexpr int rowOf(int i) { return i < 5 ? 0 : (i < 10 ? 1 : 2); }
+  /// Column of stored entry i: (2 3 6 7 8) in rows 0 and 1, (3 7 8) in row 2.
+  GTO_HD_INLINE static constexpr int colOf(int i) {
+    return i < 10 ? (i % 5 < 2 ? 2 + i % 5 : 4 + i % 5) : (i == 10 ? 3 : (i == 11 ? 7 : 8));
+  }
+
+  /// Keeps the varying entries of j (which must have dubinsInterval's constant entries).
+  GTO_HD_INLINE static DubinsJacobianVarying pack(const Matrix<T, kDubinsDefects, kDubinsLocalVars>& j) {
+    DubinsJacobianVarying p;
+    GTO_UNROLL
+    for (int i = 0; i < kCount; ++i) p.v[i] = j(rowOf(i), colOf(i));
+    return p;
+  }
+
+  /// The whole Jacobian, constants restored exactly as dubinsInterval writes them.
+  GTO_HD_INLINE Matrix<T, kDubinsDefects, kDubinsLocalVars> full() const {
+    Matrix<T, kDubinsDefects, kDubinsLocalVars> j = Matrix<T, kDubinsDefects, kDubinsLocalVars>::zero();
+    j.template me<0, 0>() = T(-1.5);
+    j.template me<0, 4>() = T(1.5);
+    j.template me<1, 1>() = T(-1.5);
+    j.template me<1, 5>() = T(1.5);
+    j.template me<2, 2>() = T(-1);
+    j.template me<2, 6>() = T(1);
+    GTO_UNROLL
+    for (int i = 0; i < kCount; ++i) j(rowOf(i), colOf(i)) = v[i];
+    return j;
+  }
+};
+
 /// Smoothing length of the chord cost, sqrt(|dp|^2 + eps^2): keeps it twice differentiable
 /// where two knots coincide (normalized units).
 constexpr double kDubinsChordEps = 1e-6;

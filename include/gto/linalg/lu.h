@@ -3,6 +3,9 @@
 /// and device; solve, inverse, determinant, and a status instead of silent inf/NaN.
 #pragma once
 
+#include <cstdint>
+#include <type_traits>
+
 #include "gto/config.h"
 #include "gto/linalg/factor_common.h"
 #include "gto/linalg/matrix.h"
@@ -28,7 +31,7 @@ class Lu {
   static constexpr T kDefaultRelTol = T(N) * Epsilon<T>::value;
 
   /// Not factored: status() is kSingular until a factored Lu is assigned (arrays of them).
-  GTO_HD_INLINE Lu() : swapParity_(false), pivotRatio_(T(0)), status_(FactorStatus::kSingular) {}
+  GTO_HD_INLINE Lu() : pivotRatio_(T(0)), swapParity_(false), status_(std::uint8_t(FactorStatus::kSingular)) {}
 
   /// Factors a; reports kSingular when a pivot is below relTol times the largest |a_ij|.
   GTO_HD explicit Lu(const Matrix<T, N, N>& a, T relTol = kDefaultRelTol) : lu_(a) { factorInPlace(relTol); }
@@ -63,7 +66,7 @@ class Lu {
           p = i;
         }
       }
-      pivots_[k] = p;
+      pivots_[k] = Index(p);
       swapParity_ = swapParity_ != (p != k);
       swapRows(lu_, k, p);  // whole rows, L's columns too, as getrf does
       // Eliminate below the pivot. A zero pivot means the whole column below is zero too
@@ -85,13 +88,13 @@ class Lu {
     }
     pivotRatio_ = maxPivot > T(0) ? minPivot / maxPivot : T(0);
     const bool finite = sumAbsA - sumAbsA == T(0);
-    status_ = (finite && minPivot > relTol * maxAbsA) ? FactorStatus::kOk : FactorStatus::kSingular;
+    status_ = std::uint8_t((finite && minPivot > relTol * maxAbsA) ? FactorStatus::kOk : FactorStatus::kSingular);
   }
 
   /// How the factorization ended; kOk is needed for solve() and inverse() to mean anything.
-  GTO_HD_INLINE FactorStatus status() const { return status_; }
+  GTO_HD_INLINE FactorStatus status() const { return FactorStatus(status_); }
   /// True when status() is kOk.
-  GTO_HD_INLINE bool ok() const { return status_ == FactorStatus::kOk; }
+  GTO_HD_INLINE bool ok() const { return status() == FactorStatus::kOk; }
   /// min|u_kk| / max|u_kk|: a cheap ill-conditioning indicator (not a bound on cond(A)).
   GTO_HD_INLINE T pivotRatio() const { return pivotRatio_; }
   /// L (strictly below the diagonal, unit diagonal implied) and U (on and above) packed.
@@ -152,12 +155,16 @@ class Lu {
 #endif
   }
 
+  /// A row index; one byte where N allows (arrays of these live in a kernel's shared memory).
+  using Index = std::conditional_t<(N <= 127), std::int8_t, int>;
+
+  // Largest members first, so that the small ones pack without padding between them.
   Matrix<T, N, N> lu_;  ///< L below the diagonal, U on and above.
   T invDiag_[N];        ///< 1 / u_kk, or 0 where u_kk == 0 (keeps solves finite).
-  int pivots_[N];       ///< LAPACK-style ipiv: step k swapped rows k and pivots_[k].
-  bool swapParity_;     ///< Odd number of actual swaps: det changes sign.
   T pivotRatio_;        ///< min|u_kk| / max|u_kk|.
-  FactorStatus status_;
+  Index pivots_[N];     ///< LAPACK-style ipiv: step k swapped rows k and pivots_[k].
+  bool swapParity_;     ///< Odd number of actual swaps: det changes sign.
+  std::uint8_t status_;  ///< a FactorStatus
 };
 
 }  // namespace gto
