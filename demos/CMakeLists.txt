@@ -11,6 +11,10 @@ add_executable(bench_trajopt bench_trajopt.cpp)
 target_link_libraries(bench_trajopt PRIVATE gputrajopt Boost::program_options nlohmann_json::nlohmann_json
                       gto_warnings)
 
+# The block solver's phases on the CPU block runner: calls, rounds, lanes, time per item.
+add_executable(phase_census phase_census.cpp)
+target_link_libraries(phase_census PRIVATE gputrajopt Boost::program_options gto_warnings)
+
 if(GTO_HAVE_CUDA)
   target_link_libraries(solve_edges PRIVATE gputrajopt::cuda)
   target_link_libraries(bench_trajopt PRIVATE gputrajopt::cuda)

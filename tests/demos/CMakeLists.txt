@@ -29,6 +29,12 @@ gto_tool_bad_input(bench_trajopt backend "unknown backend 'gpu'" --backends seri
 gto_tool_bad_input(bench_trajopt reps "--reps must be at least 1" --reps 0)
 gto_tool_bad_input(bench_trajopt starts0 "starts = 0: must be in 1..7 \\(0 only with dubinsWarmStart\\)" -k 0)
 gto_tool_bad_input(solve_edges starts0 "starts = 0: must be in 1..7" -k 0 ${CMAKE_CURRENT_SOURCE_DIR}/edges.csv)
+gto_tool_bad_input(phase_census intervals "intervals = 1: must be in 2..4096" -n 1)
+gto_tool_bad_input(phase_census precision "unknown precision 'half'" --precision half)
+# The census at a small N: every edge converges and the factorization's phases are listed.
+add_test(NAME phase_census_small COMMAND phase_census -n 9 --edges 5 --precision double)
+set_tests_properties(phase_census_small PROPERTIES PASS_REGULAR_EXPRESSION
+  "N = 9, 32 threads, double, 5 edges \\(5 converged\\).*factor #1.*per iteration: [0-9.]+ rounds")
 add_test(NAME solve_edges_help COMMAND solve_edges --help)
 set_tests_properties(solve_edges_help PROPERTIES PASS_REGULAR_EXPRESSION "x0,y0,th0,x1,y1,th1,rho.*--backend")
 # A small real run writes its JSON.
