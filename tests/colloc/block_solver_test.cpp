@@ -157,6 +157,16 @@ TEST(DubinsBlockSolver, WorkspaceLayoutIsAlignedAndDisjoint) {
   }
 }
 
+// What decides the kernel's occupancy at N = 32 in float: an H100 SM has 228 KB of shared
+// memory and reserves 1 KB a block, so 7 blocks need at most 32,329 B each (72822bc: 30,944;
+// 36,736 before, 6 blocks). A change that grows the workspace past that costs an edge per SM.
+TEST(DubinsBlockSolver, FloatWorkspaceAtN32LetsSevenBlocksShareAnSm) {
+  const int n = 32;
+  const std::size_t bytes = gto::DubinsBlockWork<float>::layout(nullptr, n, gto::dubinsBlockThreads(n), 64, nullptr);
+  const std::size_t smemPerSm = 228 * 1024, reserved = 1024;
+  EXPECT_LE(7 * (bytes + reserved), smemPerSm) << bytes << " B";
+}
+
 // Aliasing the elimination scratch costs no bytes once n is moderate: the dead arrays
 // (23 scalars a knot) cover (n + 1) / 2 entries of 44 scalars, and the n Hessian tails of
 // 14 scalars.
