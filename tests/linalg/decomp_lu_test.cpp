@@ -94,6 +94,69 @@ void expectSingularReported() {
 TEST(Lu, ReportsSingularFloat) { expectSingularReported<float>(); }
 TEST(Lu, ReportsSingularDouble) { expectSingularReported<double>(); }
 
+// The compact storage is the full factorization with 1 / u_kk on the diagonal: the same
+// pivots, the same L and U off the diagonal, the same status, and solves equal to the last
+// bit (both multiply by the same reciprocals), on random, rank-deficient and NaN inputs.
+template <typename T, int N>
+void expectCompactIsFullBitForBit(const gto::Matrix<T, N, N>& a, std::mt19937& rng, const char* what) {
+  SCOPED_TRACE(::testing::Message() << what << " N=" << N);
+  const gto::Lu<T, N> full(a);
+  gto::Lu<T, N, gto::LuStorage::kCompact> compact;
+  EXPECT_FALSE(compact.ok());  // not factored yet
+  compact.storage() = a;
+  compact.factorInPlace();
+  EXPECT_EQ(compact.status(), full.status());
+  for (int i = 0; i < N; ++i) {
+    EXPECT_EQ(compact.pivot(i), full.pivot(i));
+    for (int j = 0; j < N; ++j) {
+      const T u = full.packedLu()(i, j);
+      const T expect = i != j ? u : (u != T(0) ? T(1) / u : T(0));
+      const T got = compact.packedLu()(i, j);
+      if (std::isnan(expect))
+        EXPECT_TRUE(std::isnan(got)) << i << ", " << j;
+      else
+        EXPECT_EQ(got, expect) << i << ", " << j;
+    }
+  }
+  const gto::Matrix<T, N, 2> b = gto::test::randomMatrix<T, N, 2>(rng);
+  const gto::Matrix<T, N, 2> xf = full.solve(b), xc = compact.solve(b);
+  for (int i = 0; i < N; ++i)
+    for (int j = 0; j < 2; ++j) {
+      if (std::isnan(xf(i, j)))
+        EXPECT_TRUE(std::isnan(xc(i, j)));
+      else
+        EXPECT_EQ(xc(i, j), xf(i, j)) << i << ", " << j;
+    }
+}
+
+template <typename T>
+void sweepCompact() {
+  std::mt19937 rng(gto::test::kSeed + 2);
+  gto::test::forEachSweepSize([&](auto n) {
+    constexpr int N = decltype(n)::value;
+    expectCompactIsFullBitForBit<T, N>(gto::test::randomMatrix<T, N, N>(rng), rng, "random");
+    if constexpr (N >= 2) {
+      gto::Matrix<T, N, N> a = gto::test::randomMatrix<T, N, N>(rng);
+      for (int j = 0; j < N; ++j) a(N - 1, j) = T(0.5) * a(0, j) - T(2) * a(1, j);
+      expectCompactIsFullBitForBit<T, N>(a, rng, "rank N-1");
+    }
+    expectCompactIsFullBitForBit<T, N>(gto::Matrix<T, N, N>::zero(), rng, "zero");
+    gto::Matrix<T, N, N> bad = gto::test::randomMatrix<T, N, N>(rng);
+    bad(N - 1, 0) = std::numeric_limits<T>::quiet_NaN();
+    expectCompactIsFullBitForBit<T, N>(bad, rng, "NaN");
+  });
+}
+
+TEST(Lu, CompactStorageIsTheFullFactorBitForBitFloat) { sweepCompact<float>(); }
+TEST(Lu, CompactStorageIsTheFullFactorBitForBitDouble) { sweepCompact<double>(); }
+
+// What compact storage is for: the 7 x 7 factors of the Dubins kernel's shared workspace.
+TEST(Lu, CompactStorageDropsTheReciprocalsRatioAndParity) {
+  EXPECT_EQ(sizeof(gto::Lu<float, 7, gto::LuStorage::kCompact>), 49 * 4 + 7 + 1u);
+  EXPECT_EQ(sizeof(gto::Lu<double, 7, gto::LuStorage::kCompact>), 49 * 8 + 7 + 1u);
+  EXPECT_EQ(sizeof(gto::Lu<float, 7>), 240u);
+}
+
 TEST(Lu, TightToleranceFlagsIllConditioned) {
   // diag(1, 1e-9): fine for the default tolerance in double, flagged at relTol 1e-6.
   gto::Matrix<double, 2, 2> a = gto::Matrix<double, 2, 2>::identity();

@@ -80,7 +80,8 @@ GTO_HD_INLINE void backSubstituteTransposed(const Matrix<T, N, N>& l, const T* i
   }
 }
 
-/// Solves U Y = B in place (U upper triangular, its diagonal's reciprocals in invDiag).
+/// Solves U Y = B in place (U upper triangular, its diagonal's reciprocals in invDiag;
+/// invDiag null: u's own diagonal holds the reciprocals, as a compact Lu stores them).
 template <typename T, int N, int C>
 GTO_HD_INLINE void backSubstitute(const Matrix<T, N, N>& u, const T* invDiag, Matrix<T, N, C>& x) {
   GTO_FACTOR_UNROLL
@@ -90,8 +91,9 @@ GTO_HD_INLINE void backSubstitute(const Matrix<T, N, N>& u, const T* invDiag, Ma
       GTO_FACTOR_UNROLL
       for (int j = 0; j < C; ++j) x(i, j) -= u(i, k) * x(k, j);
     }
+    const T inv = invDiag != nullptr ? invDiag[i] : u(i, i);
     GTO_FACTOR_UNROLL
-    for (int j = 0; j < C; ++j) x(i, j) *= invDiag[i];
+    for (int j = 0; j < C; ++j) x(i, j) *= inv;
   }
 }
 

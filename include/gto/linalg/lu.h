@@ -13,6 +13,27 @@
 
 namespace gto {
 
+/// What an Lu keeps besides its packed factors and pivots.
+enum class LuStorage : std::uint8_t {
+  kFull,     ///< U's diagonal as is, its reciprocals beside it, the pivot ratio and the swap parity
+  kCompact,  ///< U's diagonal replaced by its reciprocals, nothing else: no pivotRatio(), no determinant()
+};
+
+namespace detail {
+
+/// The members a full Lu has and a compact one lacks (an empty base for the compact one).
+template <typename T, int N, LuStorage S>
+struct LuExtras {
+  T invDiag_[N];     ///< 1 / u_kk, or 0 where u_kk == 0 (keeps solves finite).
+  T pivotRatio_;     ///< min|u_kk| / max|u_kk|.
+  bool swapParity_;  ///< Odd number of actual swaps: det changes sign.
+};
+/// A compact Lu keeps the reciprocals on U's diagonal and no ratio or parity.
+template <typename T, int N>
+struct LuExtras<T, N, LuStorage::kCompact> {};
+
+}  // namespace detail
+
 /// LU factorization with partial pivoting of a square N x N matrix: P A = L U, L unit lower
 /// triangular, U upper triangular, P the row permutation (LAPACK getrf's choice of pivot:
 /// the largest magnitude in the column, first one on ties, as Eigen's PartialPivLU).
@@ -24,14 +45,24 @@ namespace gto {
 /// device do the same arithmetic in the same order (swaps are exact either way).
 /// Pivot test: the factorization reports kSingular when some |u_kk| <= relTol * max|a_ij|,
 /// or when A has an inf or NaN entry. Row scaling matters to that test, as it does to partial pivoting itself.
-template <typename T, int N>
-class Lu {
+/// LuStorage::kCompact stores 1 / u_kk in place of u_kk and drops the ratio and parity: a
+/// 7 x 7 float factor takes 204 bytes instead of 240, for arrays of factors in a kernel's
+/// shared memory; solve() does the same arithmetic either way (it multiplies by 1 / u_kk).
+template <typename T, int N, LuStorage S = LuStorage::kFull>
+class Lu : private detail::LuExtras<T, N, S> {
+  static constexpr bool kCompact = S == LuStorage::kCompact;
+
  public:
   /// Default relative pivot tolerance: N machine epsilons.
   static constexpr T kDefaultRelTol = T(N) * Epsilon<T>::value;
 
   /// Not factored: status() is kSingular until a factored Lu is assigned (arrays of them).
-  GTO_HD_INLINE Lu() : pivotRatio_(T(0)), swapParity_(false), status_(std::uint8_t(FactorStatus::kSingular)) {}
+  GTO_HD_INLINE Lu() : status_(std::uint8_t(FactorStatus::kSingular)) {
+    if constexpr (!kCompact) {
+      this->pivotRatio_ = T(0);
+      this->swapParity_ = false;
+    }
+  }
 
   /// Factors a; reports kSingular when a pivot is below relTol times the largest |a_ij|.
   GTO_HD explicit Lu(const Matrix<T, N, N>& a, T relTol = kDefaultRelTol) : lu_(a) { factorInPlace(relTol); }
@@ -52,7 +83,7 @@ class Lu {
       sumAbsA += gto::abs(a[k]);
     }
     T minPivot = T(0), maxPivot = T(0);
-    swapParity_ = false;
+    bool parity = false;
 
     GTO_FACTOR_UNROLL
     for (int k = 0; k < N; ++k) {
@@ -67,14 +98,19 @@ class Lu {
         }
       }
       pivots_[k] = Index(p);
-      swapParity_ = swapParity_ != (p != k);
+      parity = parity != (p != k);
       swapRows(lu_, k, p);  // whole rows, L's columns too, as getrf does
       // Eliminate below the pivot. A zero pivot means the whole column below is zero too
       // (it is the largest), so a zero reciprocal makes this step the exact no-op it should
       // be instead of 0 * inf = NaN.
       const T pivot = lu_(k, k);
       const T inv = pivot != T(0) ? T(1) / pivot : T(0);
-      invDiag_[k] = inv;
+      // Nothing reads u_kk after this step (later steps swap and update rows below k only),
+      // so a compact factor can keep its reciprocal in its place.
+      if constexpr (kCompact)
+        lu_(k, k) = inv;
+      else
+        this->invDiag_[k] = inv;
       GTO_FACTOR_UNROLL
       for (int i = k + 1; i < N; ++i) {
         const T l = lu_(i, k) * inv;
@@ -86,7 +122,10 @@ class Lu {
       minPivot = (k == 0 || absPivot < minPivot) ? absPivot : minPivot;
       maxPivot = absPivot > maxPivot ? absPivot : maxPivot;
     }
-    pivotRatio_ = maxPivot > T(0) ? minPivot / maxPivot : T(0);
+    if constexpr (!kCompact) {
+      this->pivotRatio_ = maxPivot > T(0) ? minPivot / maxPivot : T(0);
+      this->swapParity_ = parity;
+    }
     const bool finite = sumAbsA - sumAbsA == T(0);
     status_ = std::uint8_t((finite && minPivot > relTol * maxAbsA) ? FactorStatus::kOk : FactorStatus::kSingular);
   }
@@ -96,8 +135,12 @@ class Lu {
   /// True when status() is kOk.
   GTO_HD_INLINE bool ok() const { return status() == FactorStatus::kOk; }
   /// min|u_kk| / max|u_kk|: a cheap ill-conditioning indicator (not a bound on cond(A)).
-  GTO_HD_INLINE T pivotRatio() const { return pivotRatio_; }
-  /// L (strictly below the diagonal, unit diagonal implied) and U (on and above) packed.
+  GTO_HD_INLINE T pivotRatio() const {
+    static_assert(!kCompact, "a compact Lu keeps no pivot ratio");
+    return this->pivotRatio_;
+  }
+  /// L (strictly below the diagonal, unit diagonal implied) and U (on and above) packed;
+  /// compact storage: 1 / u_kk (0 where u_kk == 0) on the diagonal.
   GTO_HD_INLINE const Matrix<T, N, N>& packedLu() const { return lu_; }
   /// Row swapped with row k at step k (LAPACK's ipiv, zero-based): P is their product.
   GTO_HD_INLINE int pivot(int k) const { return pivots_[k]; }
@@ -110,7 +153,7 @@ class Lu {
     GTO_FACTOR_UNROLL
     for (int k = 0; k < N; ++k) swapRows(x, k, pivots_[k]);
     detail::forwardSubstitute(lu_, static_cast<const T*>(nullptr), x);  // unit lower L
-    detail::backSubstitute(lu_, invDiag_, x);                             // U
+    detail::backSubstitute(lu_, invDiagOrNull(), x);  // U (compact: null, the diagonal)
     return x;
   }
 
@@ -119,7 +162,8 @@ class Lu {
 
   /// det(A) = (-1)^swaps * prod u_kk; exact zero when a pivot was zero, valid whatever status().
   GTO_HD T determinant() const {
-    T det = swapParity_ ? T(-1) : T(1);
+    static_assert(!kCompact, "a compact Lu keeps no U diagonal or swap parity");
+    T det = this->swapParity_ ? T(-1) : T(1);
     GTO_FACTOR_UNROLL
     for (int k = 0; k < N; ++k) det *= lu_(k, k);
     return det;
@@ -158,12 +202,17 @@ class Lu {
   /// A row index; one byte where N allows (arrays of these live in a kernel's shared memory).
   using Index = std::conditional_t<(N <= 127), std::int8_t, int>;
 
-  // Largest members first, so that the small ones pack without padding between them.
-  Matrix<T, N, N> lu_;  ///< L below the diagonal, U on and above.
-  T invDiag_[N];        ///< 1 / u_kk, or 0 where u_kk == 0 (keeps solves finite).
-  T pivotRatio_;        ///< min|u_kk| / max|u_kk|.
-  Index pivots_[N];     ///< LAPACK-style ipiv: step k swapped rows k and pivots_[k].
-  bool swapParity_;     ///< Odd number of actual swaps: det changes sign.
+  /// The stored reciprocals of a full factor (null for a compact one: they are on the diagonal).
+  GTO_HD_INLINE const T* invDiagOrNull() const {
+    if constexpr (kCompact)
+      return nullptr;
+    else
+      return this->invDiag_;
+  }
+
+  // The bytes (the base's members first) pack without padding between the small ones.
+  Matrix<T, N, N> lu_;   ///< L below the diagonal, U on and above (compact: 1 / u_kk on it).
+  Index pivots_[N];      ///< LAPACK-style ipiv: step k swapped rows k and pivots_[k].
   std::uint8_t status_;  ///< a FactorStatus
 };
 
