@@ -112,8 +112,7 @@ TEST(DubinsBlockSolver, WorkspaceLayoutIsAlignedAndDisjoint) {
     };
     const std::vector<Range> ranges{{w.L, k * sizeof(*w.L)},
                                     {w.U, k * sizeof(*w.U)},      {w.P, k * sizeof(*w.P)},
-                                    {w.r, k * sizeof(*w.r)},      {w.bcol, k * sizeof(*w.bcol)},
-                                    {w.rhs0, k * sizeof(*w.rhs0)}, {w.jac, j * sizeof(*w.jac)},
+                                    {w.r, k * sizeof(*w.r)},      {w.jac, j * sizeof(*w.jac)},
                                     {w.hk, k * sizeof(*w.hk)},    {w.w, k * sizeof(*w.w)},
                                     {w.wt, k * sizeof(*w.wt)},    {w.dw, k * sizeof(*w.dw)},
                                     {w.socW, k * sizeof(*w.socW)}, {w.gw, k * sizeof(*w.gw)},
@@ -157,14 +156,19 @@ TEST(DubinsBlockSolver, WorkspaceLayoutIsAlignedAndDisjoint) {
   }
 }
 
-// What decides the kernel's occupancy at N = 32 in float: an H100 SM has 228 KB of shared
-// memory and reserves 1 KB a block, so 7 blocks need at most 32,329 B each (72822bc: 30,944;
-// 36,736 before, 6 blocks). A change that grows the workspace past that costs an edge per SM.
-TEST(DubinsBlockSolver, FloatWorkspaceAtN32LetsSevenBlocksShareAnSm) {
-  const int n = 32;
-  const std::size_t bytes = gto::DubinsBlockWork<float>::layout(nullptr, n, gto::dubinsBlockThreads(n), 64, nullptr);
+// What decides the kernel's occupancy at N = 32: an H100 SM has 228 KB of shared memory and
+// reserves 1 KB a block, so 8 float blocks need at most 28,160 B each and 4 double blocks
+// 57,344 B (registers allow 8 one-warp blocks at up to 255 a thread). Float went from 36,736 B
+// (6 blocks) to 30,944 (72822bc, 7) to 27,904 (compact factors, no stored border column or
+// right-hand side: 8); double from 61,536 (3) to 55,440 (4). A change that grows the
+// workspace past these costs an edge per SM.
+TEST(DubinsBlockSolver, WorkspaceAtN32LetsEightFloatOrFourDoubleBlocksShareAnSm) {
+  const int n = 32, threads = gto::dubinsBlockThreads(n);
   const std::size_t smemPerSm = 228 * 1024, reserved = 1024;
-  EXPECT_LE(7 * (bytes + reserved), smemPerSm) << bytes << " B";
+  const std::size_t f = gto::DubinsBlockWork<float>::layout(nullptr, n, threads, 64, nullptr);
+  const std::size_t d = gto::DubinsBlockWork<double>::layout(nullptr, n, threads, 64, nullptr);
+  EXPECT_LE(8 * (f + reserved), smemPerSm) << f << " B";
+  EXPECT_LE(4 * (d + reserved), smemPerSm) << d << " B";
 }
 
 // Aliasing the elimination scratch costs no bytes once n is moderate: the dead arrays

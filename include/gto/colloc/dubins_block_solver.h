@@ -178,6 +178,8 @@ struct DubinsBlockWork {
   using BVec = Vector<T, kDubinsKktBlock>;                     ///< KKT block of a vector
   /// Coupling block: the columns of the left neighbour's knot variables (the others are 0).
   using Coupling = Matrix<T, kDubinsKktBlock, kDubinsCouplingCols>;
+  /// Factor of a diagonal block: compact, 1 / u_kk on U's diagonal (the solves need no more).
+  using Factor = Lu<T, kDubinsKktBlock, LuStorage::kCompact>;
 
   Vector<T, 4>* w = nullptr;     ///< knots (x, y, theta, u): the iterate; input and output
   Vector<T, 4>* wt = nullptr;    ///< trial knots
@@ -199,9 +201,9 @@ struct DubinsBlockWork {
   Coupling* U = nullptr;  ///< block k's right neighbour's L (its transpose couples them), kept at elimination
   /// Diagonal block k: assembled into P[k].storage(), reduced there while block k is kept,
   /// factored in place when it is eliminated.
-  Lu<T, kDubinsKktBlock>* P = nullptr;
-  BVec* bcol = nullptr;  ///< border column (the h entries)
-  BVec* rhs0 = nullptr;  ///< right-hand side of the last assembly
+  /// The border column (the h entries) and the assembled right-hand side are not kept:
+  /// borderColumn() and rhsColumn() rebuild them from jac, hk, gw, c and the bounds.
+  Factor* P = nullptr;
   Matrix<T, kDubinsKktBlock, 2>* r = nullptr;  ///< right-hand sides, solved in place
   T* partial = nullptr;  ///< reduction workspace, threads * kDubinsReduceWidth
   T* filter = nullptr;   ///< filter pairs (theta, phi), filterCap of them
@@ -233,8 +235,6 @@ struct DubinsBlockWork {
     take(w.U, k);
     take(w.P, k);
     take(w.r, k);
-    take(w.bcol, k);
-    take(w.rhs0, k);
     take(w.jac, j);
     take(w.hk, k);
     take(w.w, k);
@@ -286,6 +286,7 @@ class DubinsBlockSolver {
   using Block = typename Work::Block;    ///< KKT block
   using BVec = typename Work::BVec;      ///< KKT block of a vector
   using Coupling = typename Work::Coupling;  ///< coupling block (7 x 4)
+  using Factor = typename Work::Factor;      ///< factor of a diagonal block
   static constexpr int kB = kDubinsKktBlock;  ///< block size
   static constexpr int kC = kDubinsCouplingCols;  ///< coupling columns (offset kB - kC in the block)
 
@@ -342,7 +343,7 @@ class DubinsBlockSolver {
       for (int attempt = 0; attempt < 60; ++attempt) {
         assemble(mu, deltaW, deltaC, false);
         const bool factored = factor();
-        if (factored && solveStep(wk_.dw, wk_.dl) && curvatureOk(deltaC)) {
+        if (factored && solveStep(wk_.dw, wk_.dl, mu, false) && curvatureOk(deltaC)) {
           ok = true;
           break;
         }
@@ -483,7 +484,7 @@ class DubinsBlockSolver {
     evaluate(wk_.w, false);
     gh_ = gradient(wk_.lam, false);
     assemble(T(0), T(0), T(0), true);
-    if (factor() && solveStep(wk_.dw, wk_.dl)) {
+    if (factor() && solveStep(wk_.dw, wk_.dl, T(0), true)) {
       const T lamMax = maxOf(n, [&](int j) { return Vector<T, 1>(wk_.dl[j].maxAbs()); });
       if (lamMax <= T(1e3)) ex_.forEach(n, [&](int j) { wk_.lam[j] = wk_.dl[j]; });
     }
@@ -565,44 +566,51 @@ class DubinsBlockSolver {
   /// Gradient of f (cost) plus sum_j J_j^T v_j (v = lam, c, ...; withCost false: J^T v
   /// only) per knot into gw; returns its h part. Each knot gathers from its two intervals.
   GTO_HD T gradient(const Vector<T, 3>* v, bool withV, bool withCost = true) {
-    const T h = h_;
-    const int n = n_;
-    const bool chordCost = chord();
-    return sum<1>(n + 1, [&](int k) {
-      Vector<T, 4> g = Vector<T, 4>::zero();
-      Vector<T, 1> gh(T(0));
-      if (k > 0) {
-        const int j = k - 1;
-        if (withCost && chordCost) {
-          DubinsCostEval<T> ce;
-          dubinsIntervalCost(true, localVars(wk_.w[j], wk_.w[j + 1], h), false, ce);
-          g = g + ce.grad.template segment<4, 4>();
-        }
-        if (withV) {
-          const Vector<T, kDubinsLocalVars> jt = wk_.jac[j].full().transpose() * v[j];
-          g = g + jt.template segment<4, 4>();
-        }
-      }
-      if (k < n) {
-        const int j = k;
-        if (withCost) {
-          if (chordCost) {
-            DubinsCostEval<T> ce;
-            dubinsIntervalCost(true, localVars(wk_.w[j], wk_.w[j + 1], h), false, ce);
-            g = g + ce.grad.template segment<0, 4>();
-          } else {
-            gh[0] += scaleOf(j);  // d(sum_j scale_j h)/dh
-          }
-        }
-        if (withV) {
-          const Vector<T, kDubinsLocalVars> jt = wk_.jac[j].full().transpose() * v[j];
-          g = g + jt.template segment<0, 4>();
-          gh[0] += jt.template ve<8>();
-        }
-      }
+    return sum<1>(n_ + 1, [&](int k) {
+      Vector<T, 4> g;
+      const Vector<T, 1> gh(knotGradient(k, v, withV, withCost, g));
       wk_.gw[k] = g;
       return gh;
     })[0];
+  }
+
+  /// Knot k's part of gradient(): its four entries into g; returns its share of the h entry.
+  GTO_HD_INLINE T knotGradient(int k, const Vector<T, 3>* v, bool withV, bool withCost, Vector<T, 4>& g) const {
+    const T h = h_;
+    const int n = n_;
+    const bool chordCost = chord();
+    g = Vector<T, 4>::zero();
+    T gh = T(0);
+    if (k > 0) {
+      const int j = k - 1;
+      if (withCost && chordCost) {
+        DubinsCostEval<T> ce;
+        dubinsIntervalCost(true, localVars(wk_.w[j], wk_.w[j + 1], h), false, ce);
+        g = g + ce.grad.template segment<4, 4>();
+      }
+      if (withV) {
+        const Vector<T, kDubinsLocalVars> jt = wk_.jac[j].full().transpose() * v[j];
+        g = g + jt.template segment<4, 4>();
+      }
+    }
+    if (k < n) {
+      const int j = k;
+      if (withCost) {
+        if (chordCost) {
+          DubinsCostEval<T> ce;
+          dubinsIntervalCost(true, localVars(wk_.w[j], wk_.w[j + 1], h), false, ce);
+          g = g + ce.grad.template segment<0, 4>();
+        } else {
+          gh += scaleOf(j);  // d(sum_j scale_j h)/dh
+        }
+      }
+      if (withV) {
+        const Vector<T, kDubinsLocalVars> jt = wk_.jac[j].full().transpose() * v[j];
+        g = g + jt.template segment<0, 4>();
+        gh += jt.template ve<8>();
+      }
+    }
+    return gh;
   }
 
   /// Ipopt's optimality error for barrier parameter mu (mu = 0: the NLP's), from gw, gh_.
@@ -658,8 +666,6 @@ class DubinsBlockSolver {
     ex_.forEach(n + 1, [&](int k) {
       Block& D = wk_.P[k].storage();
       Coupling& L = wk_.L[k];
-      BVec b = BVec::zero();
-      BVec rh = BVec::zero();
       D = Block::zero();
       L = Coupling::zero();
       if (k > 0) {
@@ -672,7 +678,6 @@ class DubinsBlockSolver {
             D(3 + c, r) = J(r, 4 + c);
             L(r, c) = J(r, c);
           }
-          b[r] = J(r, 8);
         }
         if (!ls) {
           const Matrix<T, 4, 4>& hc = wk_.hk[k].c;
@@ -690,35 +695,27 @@ class DubinsBlockSolver {
         for (int r = 0; r < 4; ++r) {
           GTO_UNROLL
           for (int c = 0; c < 4; ++c) D(3 + r, 3 + c) = hk.s.at(r, c);
-          b[3 + r] = hk.hb[r];
         }
       }
       const T u = wk_.w[k].template ve<3>();
       const T sl = u + T(1), su = T(1) - u;
-      GTO_UNROLL
-      for (int i = 0; i < 4; ++i) rh[3 + i] = -wk_.gw[k][i];
       if (ls) {
         GTO_UNROLL
         for (int i = 0; i < 4; ++i) D(3 + i, 3 + i) = T(1);
-        rh[6] += wk_.zl[k] - wk_.zu[k];
       } else {
         GTO_UNROLL
         for (int i = 0; i < 4; ++i) D(3 + i, 3 + i) += deltaW;
         D(6, 6) += wk_.zl[k] / sl + wk_.zu[k] / su;
-        rh[6] += mu / sl - mu / su;
         if (k > 0) {
           GTO_UNROLL
-          for (int i = 0; i < 3; ++i) {
-            D(i, i) -= deltaC;
-            rh[i] = -wk_.c[k - 1][i];
-          }
+          for (int i = 0; i < 3; ++i) D(i, i) -= deltaC;
         }
       }
       // Identity rows and columns for fixed variables and block 0's unused multipliers;
       // the columns of L for the fixed variables of the left neighbour.
       GTO_UNROLL
       for (int i = 0; i < kB; ++i) {
-        const bool fixed = (k == 0 && i < 3) || (i >= 3 && fixedVar(k, i - 3));
+        const bool fixed = fixedRow(k, i);
         const bool leftFixed = k == 1 && i >= kB - kC && i < 6;  // block 0's (x, y, theta)
         GTO_UNROLL
         for (int c = 0; c < kB; ++c) {
@@ -732,20 +729,59 @@ class DubinsBlockSolver {
           GTO_UNROLL
           for (int c = 0; c < kC; ++c) L(i, c) = T(0);
         }
-        if (fixed) {
-          D(i, i) = T(1);
-          b[i] = T(0);
-          rh[i] = T(0);
-        }
+        if (fixed) D(i, i) = T(1);
       }
-      wk_.bcol[k] = b;
-      wk_.rhs0[k] = rh;
-      wk_.r[k].template col<0>() = rh;
-      wk_.r[k].template col<1>() = b;
+      wk_.r[k].template col<0>() = rhsColumn(k, mu, ls);
+      wk_.r[k].template col<1>() = borderColumn(k, ls);
     });
     const T sh = h_ - prob_.hMin;
     dcorner_ = ls ? T(1) : h88_ + zh_ / sh + deltaW;
     rh_ = ls ? -(gh_ - zh_) : -(gh_ - mu / sh);
+  }
+
+  /// Identity row i of block k: a fixed variable, or one of block 0's unused multipliers.
+  GTO_HD_INLINE bool fixedRow(int k, int i) const { return (k == 0 && i < 3) || (i >= 3 && fixedVar(k, i - 3)); }
+
+  /// Block k's border column (the h entries of the KKT matrix) as assemble() places it.
+  /// Rebuilt where it is needed instead of kept: jac and hk change only with the iterate.
+  GTO_HD_INLINE BVec borderColumn(int k, bool ls) const {
+    BVec b = BVec::zero();
+    if (k > 0) {
+      const Matrix<T, 3, kDubinsLocalVars> J = wk_.jac[k - 1].full();
+      GTO_UNROLL
+      for (int r = 0; r < 3; ++r) b[r] = J(r, 8);
+    }
+    if (!ls) {
+      GTO_UNROLL
+      for (int r = 0; r < 4; ++r) b[3 + r] = wk_.hk[k].hb[r];
+    }
+    GTO_UNROLL
+    for (int i = 0; i < kB; ++i)
+      if (fixedRow(k, i)) b[i] = T(0);
+    return b;
+  }
+
+  /// Block k's right-hand side for barrier parameter mu (ls: the least-squares system), as
+  /// assemble() places it; gw, c, zl, zu and w do not change until the step is taken.
+  GTO_HD_INLINE BVec rhsColumn(int k, T mu, bool ls) const {
+    BVec rh = BVec::zero();
+    const T u = wk_.w[k].template ve<3>();
+    const T sl = u + T(1), su = T(1) - u;
+    GTO_UNROLL
+    for (int i = 0; i < 4; ++i) rh[3 + i] = -wk_.gw[k][i];
+    if (ls) {
+      rh[6] += wk_.zl[k] - wk_.zu[k];
+    } else {
+      rh[6] += mu / sl - mu / su;
+      if (k > 0) {
+        GTO_UNROLL
+        for (int i = 0; i < 3; ++i) rh[i] = -wk_.c[k - 1][i];
+      }
+    }
+    GTO_UNROLL
+    for (int i = 0; i < kB; ++i)
+      if (fixedRow(k, i)) rh[i] = T(0);
+    return rh;
   }
 
   // ---- block cyclic reduction ----
@@ -757,7 +793,7 @@ class DubinsBlockSolver {
   static constexpr int kW = kB - kC;
 
   /// P^-1 times column c of a coupling M, placed in the knot rows of a block.
-  GTO_HD_INLINE static BVec solveCouplingColumn(const Lu<T, kB>& P, const Coupling& M, int c) {
+  GTO_HD_INLINE static BVec solveCouplingColumn(const Factor& P, const Coupling& M, int c) {
     BVec v;
     GTO_UNROLL
     for (int i = 0; i < kB; ++i) v[i] = M(i, c);
@@ -809,7 +845,7 @@ class DubinsBlockSolver {
       // Odd block m = (i / s - 1) / 2: item (m, column), the 4 columns of g, then of b.
       ex_.forEach(nOdd * 2 * kC, [&](int it) {
         const int m = it / (2 * kC), c = it % (2 * kC);
-        const Lu<T, kB>& P = wk_.P[s * (2 * m + 1)];
+        const Factor& P = wk_.P[s * (2 * m + 1)];
         DubinsElimScratch<T>& es = wk_.elim[m];
         if (c < kC) {
           // Unit vector e_{kW + c}, written with constant indices: a register array indexed
@@ -920,12 +956,13 @@ class DubinsBlockSolver {
   /// lands in (dwOut, dlOut, dh_). False when the border's Schur complement is not
   /// positive (wrong inertia) or a value is not finite. Leaves the sums the curvature
   /// test needs.
-  GTO_HD bool solveStep(Vector<T, 4>* dwOut, Vector<T, 3>* dlOut) {
+  GTO_HD bool solveStep(Vector<T, 4>* dwOut, Vector<T, 3>* dlOut, T mu, bool ls) {
     solveBlocks();
     const Vector<T, 2> sr = sum<2>(n_ + 1, [&](int k) {
+      const BVec b = borderColumn(k, ls);
       Vector<T, 2> v;
-      v[0] = dot(wk_.bcol[k], BVec(wk_.r[k].template col<1>()));
-      v[1] = dot(wk_.bcol[k], BVec(wk_.r[k].template col<0>()));
+      v[0] = dot(b, BVec(wk_.r[k].template col<1>()));
+      v[1] = dot(b, BVec(wk_.r[k].template col<0>()));
       return v;
     });
     const T s = dcorner_ - sr[0];
@@ -935,7 +972,7 @@ class DubinsBlockSolver {
     // x = y0 - dh y1, and the quantities of the curvature test.
     const Vector<T, kDubinsReduceWidth> q = sum<kDubinsReduceWidth>(n_ + 1, [&](int k) {
       const BVec x = BVec(wk_.r[k].template col<0>()) - dh * BVec(wk_.r[k].template col<1>());
-      const BVec& r0 = wk_.rhs0[k];
+      const BVec r0 = rhsColumn(k, mu, ls);  // the assembled one, not the correction's
       Vector<T, kDubinsReduceWidth> e = Vector<T, kDubinsReduceWidth>::zero();
       T bad = T(0);
       GTO_UNROLL
@@ -1054,18 +1091,22 @@ class DubinsBlockSolver {
     return f + mu * (v[0] - gto::log(h - prob_.hMin));
   }
 
-  /// grad(phi_mu)^T d along the Newton step.
+  /// grad(phi_mu)^T d along the Newton step. The cost gradient stays in registers: gw
+  /// keeps the Lagrangian's, which the second-order correction's right-hand side needs.
   GTO_HD T directionalDerivative(T mu) {
-    const T ghCost = gradient(wk_.lam, false);  // cost gradient only, into gw
-    const T g = sum<1>(n_ + 1, [&](int k) {
+    const Vector<T, 2> sg = sum<2>(n_ + 1, [&](int k) {
+      Vector<T, 4> gc;
+      Vector<T, 2> e;
+      e[0] = knotGradient(k, wk_.lam, false, true, gc);  // cost gradient only
       const T u = wk_.w[k].template ve<3>();
       T gk = T(0);
       GTO_UNROLL
-      for (int i = 0; i < 4; ++i) gk += wk_.gw[k][i] * wk_.dw[k][i];
+      for (int i = 0; i < 4; ++i) gk += gc[i] * wk_.dw[k][i];
       gk += (-mu / (u + T(1)) + mu / (T(1) - u)) * wk_.dw[k].template ve<3>();
-      return Vector<T, 1>(gk);
-    })[0];
-    return g + (ghCost - mu / (h_ - prob_.hMin)) * dh_;
+      e[1] = gk;
+      return e;
+    });
+    return sg[1] + (sg[0] - mu / (h_ - prob_.hMin)) * dh_;
   }
 
   GTO_HD bool acceptable(LineSearch& ls, T theta, T phi, T alpha) const {
@@ -1115,16 +1156,16 @@ class DubinsBlockSolver {
   /// Ipopt's second-order correction (one): c_soc = alpha c(x) + c(x + alpha d).
   GTO_HD bool secondOrderCorrection(T mu, T alpha, T tau, LineSearch& ls) {
     ex_.forEach(n_ + 1, [&](int k) {
-      BVec r0 = wk_.rhs0[k];
+      BVec r0 = rhsColumn(k, mu, false);
       if (k > 0) {
         GTO_UNROLL
         for (int i = 0; i < 3; ++i) r0[i] = -(alpha * wk_.c[k - 1][i] + wk_.socC[k - 1][i]);
       }
       wk_.r[k].template col<0>() = r0;
-      wk_.r[k].template col<1>() = wk_.bcol[k];
+      wk_.r[k].template col<1>() = borderColumn(k, false);
     });
     // Re-solve with the same factorization and the same dual right-hand side.
-    if (!solveStep(wk_.socW, wk_.lamSoc)) return false;
+    if (!solveStep(wk_.socW, wk_.lamSoc, mu, false)) return false;
     const T dh = dhSolve_;
     const T a = fractionToBoundary(wk_.socW, dh, tau);
     trial(wk_.socW, dh, a);
