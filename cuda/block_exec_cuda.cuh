@@ -1,7 +1,8 @@
 /// @file
 /// The CUDA twin of CpuBlockExec (colloc/block_exec.h): the same four operations, with
 /// thread t = threadIdx.x of a block of blockDim.x threads and __syncthreads() after each
-/// phase. Reductions fold per-thread partials in thread order, exactly as the CPU runner.
+/// phase. Reductions fold per-thread partials by the CPU runner's pairwise tree
+/// (CpuBlockExec::foldPartials), with warp shuffles: the same result, bit for bit.
 #pragma once
 
 #include "gto/colloc/block_exec.h"
@@ -34,19 +35,39 @@ struct CudaBlockExec {
 #endif
   }
   /// The block-wide fold of item(k), ordered as CpuBlockExec::reduce; result on every thread.
+  /// The tree's strides below 32 pair lanes of one warp (shuffles); the larger ones pair
+  /// warps, whose results go through partial (one scalar group a warp) and are folded by
+  /// every warp with the same shuffles. One warp: no shared memory, one barrier (the
+  /// items may have written what the next phase reads).
   template <typename T, int W, typename Item, typename Comb>
   GTO_HD_INLINE Vector<T, W> reduce(int count, const Vector<T, W>& init, T* partial, Item&& item,
                                     Comb&& comb) const {
 #if defined(__CUDA_ARCH__)
+    const int t = int(threadIdx.x), threads = int(blockDim.x);
     Vector<T, W> acc = init;
-    for (int k = int(threadIdx.x); k < count; k += int(blockDim.x)) comb(acc, item(k));
+    for (int k = t; k < count; k += threads) comb(acc, item(k));
+    const int used = count < threads ? count : threads;
+    const int lane = t & 31, warp = t >> 5;
+    const int inWarp = threads - 32 * warp < 32 ? threads - 32 * warp : 32;
+    const unsigned mask = inWarp == 32 ? 0xffffffffu : (1u << inWarp) - 1u;
+    warpTree<T, W>(acc, mask, lane, used - 32 * warp, comb);  // lane 0: this warp's fold
+    if (threads > 32) {
+      if (lane == 0) {
+        GTO_UNROLL
+        for (int i = 0; i < W; ++i) partial[warp * W + i] = acc[i];
+      }
+      __syncthreads();
+      const int warpsUsed = (used + 31) / 32;
+      if (lane < warpsUsed) {
+        GTO_UNROLL
+        for (int i = 0; i < W; ++i) acc[i] = partial[lane * W + i];
+      }
+      warpTree<T, W>(acc, mask, lane, warpsUsed, comb);
+    }
     GTO_UNROLL
-    for (int i = 0; i < W; ++i) partial[threadIdx.x * W + i] = acc[i];
-    __syncthreads();
-    const int used = count < int(blockDim.x) ? count : int(blockDim.x);
-    const Vector<T, W> res = CpuBlockExec::foldPartials<T, W>(used, partial, comb);
-    __syncthreads();  // partial is reused by the next reduction
-    return res;
+    for (int i = 0; i < W; ++i) acc[i] = __shfl_sync(mask, acc[i], 0);
+    __syncthreads();  // the next phase may read what the items wrote, or reuse partial
+    return acc;
 #else
     (void)count;
     (void)partial;
@@ -55,6 +76,29 @@ struct CudaBlockExec {
     return init;
 #endif
   }
+  /// The pairwise tree of foldPartials over lanes 0 .. used - 1 of one warp (used may exceed
+  /// 32 or be below 1: only pairs inside [0, used) combine); lane 0 ends with the fold.
+  template <typename T, int W, typename Comb>
+  GTO_HD_INLINE static void warpTree(Vector<T, W>& acc, unsigned mask, int lane, int used, Comb&& comb) {
+#if defined(__CUDA_ARCH__)
+    // A loop, not unrolled: the solver inlines some twenty reductions, and unrolled trees
+    // cost registers (the double kernel spilled more) for no fewer dependent steps.
+#pragma unroll 1
+    for (int s = 1; s < 32; s *= 2) {
+      Vector<T, W> o;
+      GTO_UNROLL
+      for (int i = 0; i < W; ++i) o[i] = __shfl_down_sync(mask, acc[i], s);
+      if ((lane & (2 * s - 1)) == 0 && lane + s < used) comb(acc, o);
+    }
+#else
+    (void)acc;
+    (void)mask;
+    (void)lane;
+    (void)used;
+    (void)comb;
+#endif
+  }
+
   /// f on thread 0, between two barriers: f may overwrite what the other threads read
   /// since the last phase (found by racecheck: the line-search filter, shifted when full).
   template <typename F>

@@ -14,10 +14,9 @@ namespace {
 
 /// At most 256 threads (dubinsBlockThreads' cap) and one block per SM at least: lets ptxas
 /// budget 255 registers a thread (with only the first bound it capped float at 128 and
-/// spilled). Float: no stack frame. Double: 255 registers and a 24-byte stack frame (spill
-/// stores) as of 9fcbfba: exempt in tests/resources until the solver needs fewer registers
-/// (the resources ctest lists it as exempt). cudaFuncGetAttributes reports 255 registers
-/// for both on the H100 (CudaBackend::kernelInfo).
+/// spilled). Neither precision has a stack frame (ptxas, sm_90: float 242 registers, double
+/// 255; the double kernel spilled up to 32 bytes until the reductions' folds became warp
+/// shuffles), and the resources ctest keeps it so.
 template <typename T>
 __global__ void __launch_bounds__(256, 1) dubinsSolveKernel(const DubinsKernelArgs<T> a) {
   extern __shared__ __align__(16) unsigned char smem[];

@@ -6,7 +6,8 @@
 /// site of the solver (each lambda passed to forEach or reduce is one site): calls per Newton
 /// iteration, items per call, rounds per call (ceil(items / threads): the passes a block of
 /// that many threads makes, each ending in a barrier), the share of lanes those rounds use,
-/// and the CPU time per item (scalar code, a proxy for the work of one item on a GPU lane).
+/// and the CPU time per item (scalar code, a proxy for the work of one item on a GPU lane);
+/// for the reductions, the dependent combining steps of their folds (a serial chain on a GPU).
 /// It tells which phases a kernel redesign must shrink and how many lanes idle in each.
 #include <cxxabi.h>
 
@@ -37,6 +38,7 @@ using Clock = std::chrono::steady_clock;
 struct Site {
   bool reduce = false;
   long calls = 0, items = 0, rounds = 0;
+  long foldSteps = 0, chainSteps = 0;  ///< reductions: the tree's dependent combines, a chain's
   double ns = 0;
 };
 
@@ -70,6 +72,13 @@ class CensusExec : public gto::CpuBlockExec {
     ++s.calls;
     s.items += count;
     s.rounds += (count + threads() - 1) / threads();
+    if (isReduce) {
+      // The partials' fold (CpuBlockExec::foldPartials): one combine per stride of the tree;
+      // the thread-order chain it replaced took used - 1.
+      const int used = count < threads() ? count : threads();
+      for (int st = 1; st < used; st *= 2) ++s.foldSteps;
+      s.chainSteps += used - 1;
+    }
     return s;
   }
   std::map<std::string, Site>* sites_;
@@ -137,11 +146,14 @@ int run(int n, int edges, int threadsArg, unsigned seed) {
   }
   std::vector<std::pair<std::string, Site>> v(sites.begin(), sites.end());
   std::sort(v.begin(), v.end(), [](const auto& a, const auto& b) { return a.second.ns > b.second.ns; });
-  double ns = 0, rounds = 0, items = 0;
+  double ns = 0, rounds = 0, items = 0, reductions = 0, folds = 0, chains = 0;
   for (const auto& p : v) {
     ns += p.second.ns;
     rounds += double(p.second.rounds);
     items += double(p.second.items);
+    if (p.second.reduce) reductions += double(p.second.calls);
+    folds += double(p.second.foldSteps);
+    chains += double(p.second.chainSteps);
   }
   const double it = double(iterations);
   std::printf("N = %d, %d threads, %s, %d edges (%d converged), %.2f Newton iterations an edge\n", n, threads,
@@ -157,6 +169,9 @@ int run(int n, int edges, int threadsArg, unsigned seed) {
   }
   std::printf("per iteration: %.1f rounds (barriers), lanes used %.0f%%, %.1f us of CPU time\n", rounds / it,
               100.0 * items / (rounds * threads), ns / it / 1000.0);
+  std::printf("reductions: %.1f per iteration, %.1f dependent combining steps in their folds (pairwise tree; "
+              "a thread-order chain: %.1f)\n",
+              reductions / it, folds / it, chains / it);
   return 0;
 }
 

@@ -15,9 +15,8 @@ set(GTO_RESOURCE_CHECKS
   # matReduceOnePass<StaticOps> (names as cuda/matreduce.cu documents them). The runtime-
   # indexed (DynamicOps) and Eigen ones are baselines and may use local memory.
   "matreduce|cuda/matreduce.cu|StaticOps"
-  # The Dubins solver kernel, float and double; the double one is exempt for now (a 24-byte
-  # stack frame at 255 registers, declared in cuda/dubins_kernel.cu).
-  "dubins_kernel|cuda/dubins_kernel.cu|dubinsSolveKernel|dubinsSolveKernelId"
+  # The Dubins solver kernel, float and double.
+  "dubins_kernel|cuda/dubins_kernel.cu|dubinsSolveKernel"
   # The dense clearance kernel (one warp per trajectory).
   "clearance_kernel|cuda/clearance_kernel.cu|clearanceKernel"
 )

@@ -6,10 +6,10 @@
 /// followed by a barrier:
 ///   forEach(count, f)          f(k) for k = 0..count-1; thread t takes k = t, t+T, ...
 ///   reduce(count, init, partial, item, comb)
-///                              every thread folds its items into one partial, the partials
-///                              land in partial[t * W ..]; every thread then folds partial[0],
-///                              partial[1], ... in that order, so the result (returned to all)
-///                              is the same on the GPU and here, bit for bit up to FMA
+///                              every thread folds its items into one partial; the partials
+///                              are then folded by a fixed pairwise tree (foldPartials), so
+///                              the result (returned to all) is the same on the GPU, where
+///                              warp shuffles do the tree, and here, bit for bit up to FMA
 ///   single(f)                  f once (thread 0) between two barriers, e.g. a write to
 ///                              shared state that other threads read in the previous phase
 ///   threads()                  T, the block size the reductions are ordered by
@@ -59,21 +59,30 @@ class CpuBlockExec {
     f();
   }
 
-  /// The common fold of the partials, partial[0] first (CPU and GPU share it). Only the
-  /// first min(threads, count) partials hold items (callers pass that as used, at least 1);
-  /// the others are init, which the solver's folds (sums from 0, maxima of magnitudes from
-  /// 0, minima of fractions from 1) leave unchanged, so skipping them is exact.
+  /// The fold of the partials both runners do: a pairwise tree, at stride s = 1, 2, 4, ...
+  /// partial t (t a multiple of 2s) takes comb(partial t, partial t + s) where t + s < used;
+  /// the result is partial 0. log2(T) combining steps instead of T - 1 in a chain: the GPU
+  /// does each stride with one warp shuffle, with no barrier inside a warp. Only the first
+  /// used = min(threads, count) partials hold items (at least 1); the others are init,
+  /// which the solvers' folds leave unchanged, so skipping them is exact. Overwrites partial.
   template <typename T, int W, typename Comb>
-  GTO_HD static Vector<T, W> foldPartials(int used, const T* partial, Comb&& comb) {
+  GTO_HD static Vector<T, W> foldPartials(int used, T* partial, Comb&& comb) {
+    for (int s = 1; s < used; s *= 2) {
+      for (int t = 0; t + s < used; t += 2 * s) {
+        Vector<T, W> a, b;
+        GTO_UNROLL
+        for (int i = 0; i < W; ++i) {
+          a[i] = partial[t * W + i];
+          b[i] = partial[(t + s) * W + i];
+        }
+        comb(a, b);
+        GTO_UNROLL
+        for (int i = 0; i < W; ++i) partial[t * W + i] = a[i];
+      }
+    }
     Vector<T, W> res;
     GTO_UNROLL
     for (int i = 0; i < W; ++i) res[i] = partial[i];
-    for (int t = 1; t < used; ++t) {
-      Vector<T, W> v;
-      GTO_UNROLL
-      for (int i = 0; i < W; ++i) v[i] = partial[t * W + i];
-      comb(res, v);
-    }
     return res;
   }
 
