@@ -827,6 +827,17 @@ class DubinsBlockSolver {
     return y;
   }
 
+  /// Factors diagonal block P on a copy in registers, then stores the factor: in place, each
+  /// of the pivot search's row swaps would be a store to shared memory (some 400 in PTX for a
+  /// 7 x 7 block, against 54 this way); the arithmetic is the same. False if singular.
+  GTO_HD_INLINE static bool factorBlock(Factor& P) {
+    Factor f;
+    f.storage() = P.storage();
+    f.factorInPlace(kPivotTol);
+    P = f;
+    return f.ok();
+  }
+
   /// Factors the assembled block part by cyclic reduction; false if a pivot block is
   /// singular or not finite. Block k couples with its left neighbour o through
   /// L_k = [0 | Lc_k] (Lc_k = wk_.L[k], 7 x 4); the right neighbour's coupling is L_o^T.
@@ -838,8 +849,7 @@ class DubinsBlockSolver {
         const int i = s * (2 * m + 1);
         // Keep the right neighbour's coupling with i: this level overwrites that L.
         wk_.U[i] = i + s <= n ? wk_.L[i + s] : Coupling::zero();
-        wk_.P[i].factorInPlace(kPivotTol);
-        return Vector<T, 1>(wk_.P[i].ok() ? T(1) : T(0));
+        return Vector<T, 1>(factorBlock(wk_.P[i]) ? T(1) : T(0));
       });
       if (!(okAll > T(0))) return false;
       // Odd block m = (i / s - 1) / 2: item (m, column), the 4 columns of g, then of b.
@@ -901,8 +911,7 @@ class DubinsBlockSolver {
       });
     }
     const T ok0 = minOf(1, T(1), [&](int) {
-      wk_.P[0].factorInPlace(kPivotTol);
-      return Vector<T, 1>(wk_.P[0].ok() ? T(1) : T(0));
+      return Vector<T, 1>(factorBlock(wk_.P[0]) ? T(1) : T(0));
     });
     return ok0 > T(0);
   }
