@@ -1,6 +1,7 @@
 /// @file
 /// Lu<T, N>: fixed-size LU factorization with partial (row) pivoting, P A = L U, for host
 /// and device; solve, inverse, determinant, and a status instead of silent inf/NaN.
+/// Lu<T, N, LuStorage::kCompact>: the same factor in fewer bytes, for solves only.
 #pragma once
 
 #include <cstdint>
