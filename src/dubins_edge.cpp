@@ -156,10 +156,11 @@ void dubinsWarmStart(const Normalized& p, int n, const std::vector<T>& frac, Vec
   const Vector<T, 3> b(T(p.gx), T(p.gy), T(p.thg));
   const DubinsPath<T> path = dubinsShortestPath(a, b, T(1));
   const T len = std::max(path.length(), T(1e-3));
+  const DubinsPathSampler<T> sampler(path, a);
   T acc = T(0);
   for (int i = 0; i <= n; ++i) {
     const T s = len * frac[i];
-    const Vector<T, 3> q = dubinsPoseAt(path, a, s);
+    const Vector<T, 3> q = sampler.at(s);
     // Segment containing s decides the turn rate at the knot.
     int seg = 2;
     acc = T(0);

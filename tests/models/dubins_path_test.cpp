@@ -193,6 +193,43 @@ TEST(DubinsPath, FloatAgreesWithDouble) {
   }
 }
 
+// The sampler gives dubinsPoseAt's poses (as values: an advance of length zero that it skips
+// may only flip the sign of a zero), at random arclengths, every segment boundary exactly, 0,
+// negative s and s past the end, for every word, in both precisions.
+template <typename T>
+void checkSamplerMatchesPoseAt(std::uint32_t seed) {
+  using VT = gto::Vector<T, 3>;
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> pos(-20.0, 20.0), ang(-M_PI, M_PI);
+  int words[gto::kDubinsWordCount] = {};
+  int poses = 0;
+  for (int e = 0; e < 400; ++e) {
+    const VT a(T(pos(rng)), T(pos(rng)), T(ang(rng))), b(T(pos(rng)), T(pos(rng)), T(ang(rng)));
+    const T rho = T(0.5 + 5.0 * std::uniform_real_distribution<double>(0, 1)(rng));
+    const gto::DubinsPath<T> p = gto::dubinsShortestPath(a, b, rho);
+    ASSERT_TRUE(p.valid);
+    ++words[int(p.word)];
+    const gto::DubinsPathSampler<T> sampler(p, a);
+    std::vector<T> s = {T(0), T(-1), rho * p.seg[0], rho * (p.seg[0] + p.seg[1]), p.length(), T(2) * p.length()};
+    for (int i = 0; i < 40; ++i) s.push_back(T(std::uniform_real_distribution<double>(0, 1)(rng)) * p.length());
+    for (const T si : s) {
+      const VT want = gto::dubinsPoseAt(p, a, si), got = sampler.at(si);
+      for (int j = 0; j < 3; ++j)
+        ASSERT_EQ(got[j], want[j]) << "word " << gto::dubinsWordName(p.word) << " s " << si << " component " << j;
+      ++poses;
+    }
+  }
+  int seen = 0;
+  for (int w : words) seen += w > 0 ? 1 : 0;
+  EXPECT_GE(seen, 4) << "too few words among the random paths";
+  EXPECT_EQ(poses, 400 * 46);
+}
+
+TEST(DubinsPath, SamplerGivesThePosesOfPoseAt) {
+  checkSamplerMatchesPoseAt<double>(gto::test::kSeed + 11);
+  checkSamplerMatchesPoseAt<float>(gto::test::kSeed + 12);
+}
+
 // ---- Degenerate pairs: sub-paths of paths and single arcs, as interpolation makes them ----
 
 // Test tolerances relative to rho + the sub-path's length: the header accepts repaired paths

@@ -416,4 +416,53 @@ GTO_HD Vector<T, 3> dubinsPoseAt(const DubinsPath<T>& p, const Vector<T, 3>& a, 
   return q;
 }
 
+/// Poses along one path at many arclengths (a warm start's knots): the poses after the first
+/// one and two segments are computed once, so a pose costs the advance along its own segment
+/// instead of three. Each pose has dubinsPoseAt's value (the same operations, less the advances
+/// of length zero after the pose's segment, which change at most the sign of a zero).
+template <typename T>
+class DubinsPathSampler {
+ public:
+  /// Sampler of path p from start pose a.
+  GTO_HD DubinsPathSampler(const DubinsPath<T>& p, const Vector<T, 3>& a) : p_(p) {
+    x_[0] = a.template ve<0>();
+    y_[0] = a.template ve<1>();
+    th_[0] = a.template ve<2>();
+    GTO_UNROLL
+    for (int k = 0; k < 2; ++k) {
+      x_[k + 1] = x_[k];
+      y_[k + 1] = y_[k];
+      th_[k + 1] = th_[k];
+      detail::dubinsAdvance(dubinsTurn(p.word, k), p.seg[k], p.rho, &x_[k + 1], &y_[k + 1], &th_[k + 1]);
+    }
+  }
+
+  /// Pose reached after arclength s [m], as dubinsPoseAt(p, a, s).
+  GTO_HD Vector<T, 3> at(T s) const {
+    T rest = (s < T(0) ? T(0) : s) / p_.rho;
+    // The segment of s: dubinsPoseAt's walk, which takes a segment whole unless rest < its length.
+    int m = 0;
+    if (!(rest < p_.seg[0])) {
+      rest -= p_.seg[0];
+      m = 1;
+      if (!(rest < p_.seg[1])) {
+        rest -= p_.seg[1];
+        m = 2;
+      }
+    }
+    const T seg = m == 0 ? p_.seg[0] : (m == 1 ? p_.seg[1] : p_.seg[2]);
+    T x = x_[m], y = y_[m], th = th_[m];
+    detail::dubinsAdvance(dubinsTurn(p_.word, m), rest < seg ? rest : seg, p_.rho, &x, &y, &th);
+    Vector<T, 3> q;
+    q.template ve<0>() = x;
+    q.template ve<1>() = y;
+    q.template ve<2>() = th;
+    return q;
+  }
+
+ private:
+  DubinsPath<T> p_;
+  T x_[3], y_[3], th_[3];  ///< pose at the start of segment k
+};
+
 }  // namespace gto
