@@ -333,8 +333,11 @@ EdgeResult solveEdgeImpl(const EdgeQuery& q, Span<const DubinsCar> cars, const S
   tr.states[n][0] = q.goal[0];
   tr.states[n][1] = q.goal[1];
   res.maxBoundViolation = std::max(0.0, maxViol) * car.speed / car.rho;
-  // Defects recomputed in double from the returned knots, in physical units.
+  // Defects recomputed in double from the returned knots, in physical units (the values of
+  // dubinsInterval's; each knot's sine and cosine taken once, for both its intervals).
   double maxDef = 0.0;
+  double sPrev = 0.0, cPrev = 0.0;
+  gto::sincos(double(best.w[0][2]), &sPrev, &cPrev);
   for (int j = 0; j < n; ++j) {
     Vector<double, kDubinsLocalVars> z;
     for (int i = 0; i < 4; ++i) {
@@ -342,9 +345,13 @@ EdgeResult solveEdgeImpl(const EdgeQuery& q, Span<const DubinsCar> cars, const S
       z[4 + i] = double(best.w[j + 1][i]);
     }
     z[8] = double(intervalLen(j));
-    DubinsIntervalEval<double> ev;
-    dubinsInterval(z, static_cast<const Vector<double, 3>*>(nullptr), ev);
-    maxDef = std::max({maxDef, std::abs(ev.c[0]) * p.rho, std::abs(ev.c[1]) * p.rho, std::abs(ev.c[2])});
+    double s1, c1, sm, cm;
+    gto::sincos(z[6], &s1, &c1);
+    gto::sincos(dubinsMidHeading(z), &sm, &cm);
+    const Vector<double, kDubinsDefects> c = dubinsDefectsFrom(z, sPrev, cPrev, s1, c1, sm, cm);
+    sPrev = s1;
+    cPrev = c1;
+    maxDef = std::max({maxDef, std::abs(c[0]) * p.rho, std::abs(c[1]) * p.rho, std::abs(c[2])});
   }
   res.maxDefect = maxDef;
   return res;

@@ -41,6 +41,26 @@ struct DubinsIntervalEval {
   Matrix<T, kDubinsLocalVars, kDubinsLocalVars> hess;  ///< sum_i lambda_i d2c_i/dz2 (if asked)
 };
 
+/// Midpoint heading of interval z: that of the integrated linear turn rate, written symmetrically.
+template <typename T>
+GTO_HD_INLINE T dubinsMidHeading(const Vector<T, kDubinsLocalVars>& z) {
+  return T(0.5) * (z.template ve<2>() + z.template ve<6>()) + T(0.125) * z.template ve<8>() * (z.template ve<3>() - z.template ve<7>());
+}
+
+/// Defects of interval z from the sines and cosines of its knot headings (s0, c0; s1, c1) and of
+/// its midpoint heading (sm, cm): a caller that walks the knots takes each knot's once.
+template <typename T>
+GTO_HD_INLINE Vector<T, kDubinsDefects> dubinsDefectsFrom(const Vector<T, kDubinsLocalVars>& z, T s0, T c0, T s1,
+                                                          T c1, T sm, T cm) {
+  const T h = z.template ve<8>();
+  const T q = T(0.25) * h, hh = T(0.5) * h;
+  Vector<T, kDubinsDefects> c;
+  c.template ve<0>() = T(1.5) * (z.template ve<4>() - z.template ve<0>()) - q * (c0 + c1) - h * cm;
+  c.template ve<1>() = T(1.5) * (z.template ve<5>() - z.template ve<1>()) - q * (s0 + s1) - h * sm;
+  c.template ve<2>() = (z.template ve<6>() - z.template ve<2>()) - hh * (z.template ve<3>() + z.template ve<7>());
+  return c;
+}
+
 /// Evaluates interval defects at z; with lambda given, also the Hessian of lambda^T c.
 /// Jacobian and Hessian are exact (checked against finite differences in the tests).
 template <typename T>
@@ -50,17 +70,13 @@ GTO_HD_INLINE void dubinsInterval(const Vector<T, kDubinsLocalVars>& z,
   const T th0 = z.template ve<2>(), u0 = z.template ve<3>();
   const T th1 = z.template ve<6>(), u1 = z.template ve<7>();
   const T h = z.template ve<8>();
-  // Midpoint heading of the integrated linear turn rate, written symmetrically.
-  const T thm = T(0.5) * (th0 + th1) + T(0.125) * h * (u0 - u1);
+  const T thm = dubinsMidHeading(z);
   T s0, c0, s1, c1, sm, cm;
   gto::sincos(th0, &s0, &c0);
   gto::sincos(th1, &s1, &c1);
   gto::sincos(thm, &sm, &cm);
   const T q = T(0.25) * h, hh = T(0.5) * h;
-
-  out.c.template ve<0>() = T(1.5) * (z.template ve<4>() - z.template ve<0>()) - q * (c0 + c1) - h * cm;
-  out.c.template ve<1>() = T(1.5) * (z.template ve<5>() - z.template ve<1>()) - q * (s0 + s1) - h * sm;
-  out.c.template ve<2>() = (th1 - th0) - hh * (u0 + u1);
+  out.c = dubinsDefectsFrom(z, s0, c0, s1, c1, sm, cm);
 
   // Gradient of thm: d/dth0 = d/dth1 = 1/2, d/du0 = h/8, d/du1 = -h/8, d/dh = (u0 - u1)/8.
   const T gu = T(0.125) * h, gh = T(0.125) * (u0 - u1);
