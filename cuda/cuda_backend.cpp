@@ -1,8 +1,11 @@
 // CudaBackend: packs each chunk of edges into pinned buffers (one problem per start, the
 // same starts the CPU backends build), ships it, runs one block per start and turns the
 // results into EdgeResults with the CPU backends' own selection code (solveDubinsEdgeFrom).
-// Two pipeline slots with their own stream and buffers: the host packs chunk i + 1 and
-// unpacks chunk i - 1 while the GPU solves chunk i.
+// kSlots pipeline slots with their own stream and buffers: the host packs the next chunks
+// and unpacks the finished ones while the GPU solves those in flight. A batch that would fit
+// in one chunk is still cut into kSlots, so that even a planner's round of a few hundred
+// edges has the GPU start after a quarter of the packing and leaves a quarter of the
+// unpacking after the last kernel.
 #include "cuda/cuda_backend.h"
 
 #include <cuda_runtime_api.h>
@@ -44,6 +47,13 @@ struct Slot {
 };
 
 constexpr std::size_t kNoProblem = std::numeric_limits<std::size_t>::max();
+/// Pipeline slots (streams with their own buffers).
+constexpr int kSlots = 4;
+/// Starts a chunk takes at least when a batch is cut into kSlots (a chunk costs five driver
+/// calls and two fork-joins, some tens of microseconds).
+constexpr std::size_t kMinChunkStarts = 64;
+/// Buffer bytes (host and device, in and out) a chunk takes at most by default.
+constexpr std::size_t kMaxChunkBytes = std::size_t(128) << 20;
 /// Edges a packing or unpacking thread takes at least (an edge is one to two microseconds,
 /// waking a thread of the pool a few).
 constexpr std::size_t kMinEdgesPerThread = 32;
@@ -72,7 +82,7 @@ struct CudaBackend::Impl {
   int device = 0;
   std::string name;
   std::size_t totalMem = 0;
-  Slot slots[2];
+  Slot slots[kSlots];
   DeviceBuffer dScale;
   CudaSolveTimings timings;
   /// The last launch shape and what it was for: a shape takes five driver calls, and a
@@ -226,11 +236,16 @@ void CudaBackend::Impl::solve(Span<const EdgeQuery> edges, Span<const DubinsCar>
   const int n = opt.intervals;
   const DubinsBlockOptions<T> bopt = dubinsBlockOptions<T>(opt);
   const cuda::DubinsKernelShape shape = shapeFor<T>(n, bopt.filterCap, blockThreads, globalWork);
-  // Chunks of at most ~256 MB of buffers (or what was asked), whole edges each.
+  // Chunks of whole edges, at most kMaxChunkBytes of buffers (or what was asked), and at most
+  // a kSlots-th of the batch (but kMinChunkStarts).
   const ChunkLayout<T> one(1, n);
-  if (chunkStarts == 0)
-    chunkStarts = std::clamp<std::size_t>((std::size_t(256) << 20) / (one.inBytes + one.outBytes), kMaxStarts,
-                                          std::size_t(1) << 18);
+  if (chunkStarts == 0) {
+    std::size_t total = 0;  // bad edges counted too: a bound is enough
+    for (const EdgeQuery& q : edges) total += std::size_t(edgeStartCount(q, opt));
+    const std::size_t byMemory =
+        std::clamp<std::size_t>(kMaxChunkBytes / (one.inBytes + one.outBytes), kMaxStarts, std::size_t(1) << 18);
+    chunkStarts = std::min(byMemory, std::max(kMinChunkStarts, (total + kSlots - 1) / kSlots));
+  }
   chunkStarts = std::max<std::size_t>(chunkStarts, kMaxStarts + 1);
   const std::size_t resident = std::size_t(sms) * std::size_t(std::max(1, shape.blocksPerSm));
 
@@ -268,9 +283,10 @@ void CudaBackend::Impl::solve(Span<const EdgeQuery> edges, Span<const DubinsCar>
   };
 
   std::size_t e = 0;
-  for (int c = 0; e < edges.size(); ++c) {
-    Slot& slot = slots[c % 2];
-    finish(slot);  // the chunk before last: its buffers are free again
+  int c = 0;
+  for (; e < edges.size(); ++c) {
+    Slot& slot = slots[c % kSlots];
+    finish(slot);  // chunk c - kSlots: its buffers are free again
     const auto tPack = std::chrono::steady_clock::now();
     // Which edges fit.
     std::size_t count = 0, end = e;
@@ -340,8 +356,7 @@ void CudaBackend::Impl::solve(Span<const EdgeQuery> edges, Span<const DubinsCar>
     GTO_CUDA_CHECK(cudaEventRecord(slot.done, slot.stream));
     slot.busy = true;
   }
-  finish(slots[0]);
-  finish(slots[1]);
+  for (int k = 0; k < kSlots; ++k) finish(slots[(c + k) % kSlots]);  // oldest first
 }
 
 }  // namespace gto

@@ -33,8 +33,8 @@ struct CudaKernelInfo {
   std::size_t localBytes = 0;  ///< local memory (stack frame, spills) per thread, bytes
 };
 
-/// Where the time of the last solve() went (chunks summed; with the two-stream pipeline
-/// the host and GPU parts overlap, so they may add up to more than the wall time).
+/// Where the time of the last solve() went (chunks summed; in the pipeline the host and GPU
+/// parts overlap, and so do the chunks on the GPU, so they may add up to more than the wall time).
 struct CudaSolveTimings {
   double packMs = 0;    ///< host: checks and initial guesses into the pinned buffers
   double gpuMs = 0;     ///< device: upload, kernel and download (CUDA events)
@@ -42,7 +42,8 @@ struct CudaSolveTimings {
 };
 
 /// The GPU backend. Device buffers and pinned staging buffers are kept between calls and
-/// grow as needed; batches are cut into chunks that fit and pipelined over two streams.
+/// grow as needed; batches are cut into chunks (four at least, where they are big enough)
+/// and pipelined over four streams.
 /// Calls on one object take turns (a mutex); results are bit-identical across runs.
 class CudaBackend final : public SteerBackend {
  public:
@@ -72,7 +73,8 @@ class CudaBackend final : public SteerBackend {
   CudaSolveTimings lastTimings();
   /// Name of the device in use, e.g. "NVIDIA H100 80GB HBM3".
   std::string deviceName() const;
-  /// Largest number of starts one chunk takes (0: chosen from device memory, the default).
+  /// Largest number of starts one chunk takes (0, the default: a quarter of the batch, at
+  /// least 64 and at most what 128 MB of buffers hold).
   void setChunkStarts(std::size_t starts) { chunkStarts_ = starts; }
   /// Threads per block (0: dubinsBlockThreads(N), the default). For tuning only: the CPU
   /// backends order their reductions by the default, so other values agree with them only

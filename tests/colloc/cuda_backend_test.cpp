@@ -254,8 +254,11 @@ TEST(CudaBackend, SmallChunksPipelineAndAsyncSubmit) {
   const auto qs = gto::test::randomPairs(50, 5u, 2.0);
   gto::SolveOptions opt;
   opt.intervals = 24;
+  gpu.setChunkStarts(std::size_t(1) << 20);  // the whole batch in one chunk
   const auto whole = gpu.solve(qs, kCars, opt);
-  gpu.setChunkStarts(10);  // one edge (7 starts) a chunk: 50 chunks over the two streams
+  gpu.setChunkStarts(0);  // the default: a quarter of the 350 starts a chunk, on four streams
+  expectBitIdentical(gpu.solve(qs, kCars, opt), whole);
+  gpu.setChunkStarts(10);  // one edge (7 starts) a chunk: 50 chunks over the four streams
   expectBitIdentical(gpu.solve(qs, kCars, opt), whole);
   gpu.setChunkStarts(0);
   auto future = gpu.submit(qs, kCars, opt);
