@@ -277,10 +277,27 @@ GTO_HD_INLINE int dubinsBlockThreads(int n) {
   return t < 32 ? 32 : (t > 256 ? 256 : t);
 }
 
+/// What the solver keeps of the last barrier objective so that the next iteration need not
+/// evaluate it again at the accepted point (Keep false: nothing, and no bytes).
+template <typename T, bool Keep>
+struct DubinsPhiKeep {};
+/// The kept parts: phi_mu = f + mu * barrier at a point inside the bounds.
+template <typename T>
+struct DubinsPhiKeep<T, true> {
+  T phiF_ = T(0);         ///< cost at the point of the last barrierObjective()
+  T phiBarrier_ = T(0);   ///< its barrier sum (the log terms, h's included)
+  bool phiInside_ = false;  ///< whether it was inside the bounds
+  bool phiKept_ = false;    ///< whether that point is the iterate
+};
+
 /// The phased interior-point solver of one start; every thread of a block holds one of
-/// these (identical scalars), and all call solve() together.
+/// these (identical scalars), and all call solve() together. Float keeps the accepted point's
+/// barrier objective (0.9 of a reduction an iteration); double does not: three more live
+/// values take its kernel past 255 registers into a stack frame.
 template <typename T, typename Exec>
-class DubinsBlockSolver {
+class DubinsBlockSolver : private DubinsPhiKeep<T, std::is_same<T, float>::value> {
+  static constexpr bool kKeepPhi = std::is_same<T, float>::value;
+
  public:
   using Work = DubinsBlockWork<T>;       ///< workspace type
   using Block = typename Work::Block;    ///< KKT block
@@ -364,7 +381,13 @@ class DubinsBlockSolver {
       const T tau = gto::max(T(0.99), T(1) - mu);
       const T alphaMax = fractionToBoundary(wk_.dw, dh_, tau);
       T alphaZ = fractionToBoundaryDual(tau);
-      const T phi0 = barrierObjective(wk_.w, h_, mu);
+      // Double calls barrierObjective() directly: through the wrapper, ptxas gives its kernel
+      // a 16-byte stack frame at 255 registers.
+      T phi0;
+      if constexpr (kKeepPhi)
+        phi0 = iterateBarrierObjective(mu);
+      else
+        phi0 = barrierObjective(wk_.w, h_, mu);
       const T theta0 = c1_;
       if (iter == 0) {
         thetaMax_ = T(1e4) * gto::max(T(1), theta0);
@@ -416,6 +439,8 @@ class DubinsBlockSolver {
         return rep;
       }
       acceptStep(alpha, alphaZ, mu);
+      // The last barrierObjective() was at the accepted point: the next phi0 and theta0.
+      if constexpr (kKeepPhi) this->phiKept_ = true;
     }
   }
 
@@ -1095,9 +1120,29 @@ class DubinsBlockSolver {
           a[3] += b[3];
         });
     c1_ = v[2];
-    if (v[1] > T(0) || !(h > prob_.hMin)) return largeValue();
+    if (v[1] > T(0) || !(h > prob_.hMin)) {
+      if constexpr (kKeepPhi) this->phiInside_ = false;
+      return largeValue();
+    }
     const T f = chordCost ? v[3] : T(n) * h;
-    return f + mu * (v[0] - gto::log(h - prob_.hMin));
+    if constexpr (kKeepPhi) {
+      const T barrier = v[0] - gto::log(h - prob_.hMin);
+      this->phiF_ = f;
+      this->phiBarrier_ = barrier;
+      this->phiInside_ = true;
+      return f + mu * barrier;
+    } else {
+      return f + mu * (v[0] - gto::log(h - prob_.hMin));
+    }
+  }
+
+  /// phi_mu at the iterate: the accepted trial point's parts where kept (the same sums, so the
+  /// same value; theta stays in c1_), else barrierObjective().
+  GTO_HD_INLINE T iterateBarrierObjective(T mu) {
+    if constexpr (kKeepPhi) {
+      if (this->phiKept_) return this->phiInside_ ? this->phiF_ + mu * this->phiBarrier_ : largeValue();
+    }
+    return barrierObjective(wk_.w, h_, mu);
   }
 
   /// grad(phi_mu)^T d along the Newton step. The cost gradient stays in registers: gw
