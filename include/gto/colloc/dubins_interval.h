@@ -44,7 +44,8 @@ struct DubinsIntervalEval {
 /// Midpoint heading of interval z: that of the integrated linear turn rate, written symmetrically.
 template <typename T>
 GTO_HD_INLINE T dubinsMidHeading(const Vector<T, kDubinsLocalVars>& z) {
-  return T(0.5) * (z.template ve<2>() + z.template ve<6>()) + T(0.125) * z.template ve<8>() * (z.template ve<3>() - z.template ve<7>());
+  return T(0.5) * (z.template ve<2>() + z.template ve<6>()) +
+         T(0.125) * z.template ve<8>() * (z.template ve<3>() - z.template ve<7>());
 }
 
 /// Defects of interval z from the sines and cosines of its knot headings (s0, c0; s1, c1) and of

@@ -419,7 +419,8 @@ GTO_HD Vector<T, 3> dubinsPoseAt(const DubinsPath<T>& p, const Vector<T, 3>& a, 
 /// Poses along one path at many arclengths (a warm start's knots): the poses after the first
 /// one and two segments are computed once, so a pose costs the advance along its own segment
 /// instead of three. Each pose has dubinsPoseAt's value (the same operations, less the advances
-/// of length zero after the pose's segment, which change at most the sign of a zero).
+/// of length zero after the pose's segment, which change at most the sign of a zero). Meant for
+/// the host: at() indexes its poses by a runtime segment, which a kernel keeps in local memory.
 template <typename T>
 class DubinsPathSampler {
  public:
