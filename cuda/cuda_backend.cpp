@@ -236,15 +236,19 @@ void CudaBackend::Impl::solve(Span<const EdgeQuery> edges, Span<const DubinsCar>
   const int n = opt.intervals;
   const DubinsBlockOptions<T> bopt = dubinsBlockOptions<T>(opt);
   const cuda::DubinsKernelShape shape = shapeFor<T>(n, bopt.filterCap, blockThreads, globalWork);
-  // Chunks of whole edges, at most kMaxChunkBytes of buffers (or what was asked), and at most
-  // a kSlots-th of the batch (but kMinChunkStarts).
+  // Chunks of whole edges, at most kMaxChunkBytes of buffers (or what was asked), and a
+  // kSlots-th of the batch (but kMinChunkStarts). A chunk closes before the edge that would
+  // overflow it, so it holds more than chunkStarts less one edge's starts: the margin of one
+  // edge makes kSlots chunks cover the batch, where a fifth of a few edges would wait for
+  // the first chunk's slot and add a whole solve to the latency.
   const ChunkLayout<T> one(1, n);
   if (chunkStarts == 0) {
     std::size_t total = 0;  // bad edges counted too: a bound is enough
     for (const EdgeQuery& q : edges) total += std::size_t(edgeStartCount(q, opt));
     const std::size_t byMemory =
         std::clamp<std::size_t>(kMaxChunkBytes / (one.inBytes + one.outBytes), kMaxStarts, std::size_t(1) << 18);
-    chunkStarts = std::min(byMemory, std::max(kMinChunkStarts, (total + kSlots - 1) / kSlots));
+    const std::size_t quarter = (total + kSlots - 1) / kSlots + std::size_t(kMaxStarts);
+    chunkStarts = std::min(byMemory, std::max(kMinChunkStarts, quarter));
   }
   chunkStarts = std::max<std::size_t>(chunkStarts, kMaxStarts + 1);
   const std::size_t resident = std::size_t(sms) * std::size_t(std::max(1, shape.blocksPerSm));

@@ -256,7 +256,7 @@ TEST(CudaBackend, SmallChunksPipelineAndAsyncSubmit) {
   opt.intervals = 24;
   gpu.setChunkStarts(std::size_t(1) << 20);  // the whole batch in one chunk
   const auto whole = gpu.solve(qs, kCars, opt);
-  gpu.setChunkStarts(0);  // the default: a quarter of the 350 starts a chunk, on four streams
+  gpu.setChunkStarts(0);  // the default: four chunks of 13 or 11 edges (7 starts each), four streams
   expectBitIdentical(gpu.solve(qs, kCars, opt), whole);
   gpu.setChunkStarts(10);  // one edge (7 starts) a chunk: 50 chunks over the four streams
   expectBitIdentical(gpu.solve(qs, kCars, opt), whole);
