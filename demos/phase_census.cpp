@@ -28,6 +28,7 @@
 
 #include "gto/colloc/dubins_block_solver.h"
 #include "gto/colloc/dubins_edge.h"
+#include "gto/colloc/dubins_solver.h"
 
 namespace {
 
@@ -127,13 +128,7 @@ int run(int n, int edges, int threadsArg, unsigned seed) {
     gto::DubinsBlockWork<T> wk;
     gto::DubinsBlockWork<T>::layout(base, n, threads, bopt.filterCap, &wk);
     for (int k = 0; k <= n; ++k) wk.w[k] = x.w[k];
-    gto::DubinsBlockProblem<T> prob;
-    prob.n = n;
-    prob.start = nlp.start;
-    prob.goal = nlp.goal;
-    prob.hMin = nlp.hMin;
-    prob.cost = nlp.cost;
-    prob.scale = nullptr;  // uniform mesh
+    const gto::DubinsBlockProblem<T> prob = gto::dubinsBlockProblem(nlp);  // uniform mesh
     const CensusExec ex(threads, &sites);
     gto::DubinsBlockSolver<T, CensusExec> solver(ex, prob, bopt, wk);
     const gto::DubinsBlockResult<T> res = solver.solve(x.h);

@@ -10,7 +10,60 @@
 #include <vector>
 
 #include "colloc/test_pairs.h"
+#include "gto/colloc/dubins_block_solver.h"
 #include "gto/colloc/dubins_edge.h"
+#include "gto/colloc/dubins_solver.h"
+
+namespace gto {
+
+/// Runs one Newton system of a solver through its phases: assembly at the start point,
+/// cyclic reduction, the block solve; returns the residual against the assembled blocks.
+template <typename Solver>
+struct DubinsBlockSolverProbe {
+  /// max |A x - r| / (max |A| max |x| + max |r|) over both right-hand sides, A the assembled
+  /// block tridiagonal part (diagonal blocks P_k, couplings L_k and L_k^T); -1 if factor() fails.
+  static double kktResidual(Solver& s, double h0, double mu) {
+    using T = typename Solver::BVec::Scalar;
+    s.h_ = T(h0);
+    s.initialize();
+    s.h88_ = s.evaluate(s.wk_.w, true);
+    s.gh_ = s.gradient(s.wk_.lam, true);
+    s.assemble(T(mu), T(0), T(0), false);
+    const int n = s.n_, pad = s.pad();
+    std::vector<typename Solver::Block> a(n + 1);
+    std::vector<typename Solver::Coupling> l(n + 1);
+    std::vector<gto::Matrix<T, Solver::kB, 2>> r(n + 1);
+    for (int k = 0; k <= n; ++k) {
+      a[k] = s.wk_.P[k + pad].storage();
+      l[k] = s.wk_.L[k + pad];
+      r[k] = s.wk_.r[k + pad];
+    }
+    if (!s.factor()) return -1.0;
+    s.solveBlocks();
+    double res = 0, aMax = 0, xMax = 0, rMax = 0;
+    for (int k = 0; k <= n; ++k) {
+      for (int c = 0; c < 2; ++c) {
+        const auto x = Solver::colAt(s.wk_.r[k + pad], c);
+        auto y = Solver::BVec::zero();
+        for (int i = 0; i < Solver::kB; ++i)
+          for (int j = 0; j < Solver::kB; ++j) y[i] += a[k](i, j) * x[j];
+        if (k > 0) y = y + Solver::couplingTimes(l[k], Solver::colAt(s.wk_.r[k - 1 + pad], c));
+        if (k < n) y = y + Solver::couplingTransposeTimes(l[k + 1], Solver::colAt(s.wk_.r[k + 1 + pad], c));
+        for (int i = 0; i < Solver::kB; ++i) {
+          res = std::max(res, std::abs(double(y[i] - r[k](i, c))));
+          rMax = std::max(rMax, std::abs(double(r[k](i, c))));
+          xMax = std::max(xMax, std::abs(double(x[i])));
+          for (int j = 0; j < Solver::kB; ++j) aMax = std::max(aMax, std::abs(double(a[k](i, j))));
+          if (i < Solver::kC)
+            for (int j = 0; j < Solver::kB; ++j) aMax = std::max(aMax, std::abs(double(l[k](j, i))));
+        }
+      }
+    }
+    return res / (aMax * xMax + rMax);
+  }
+};
+
+}  // namespace gto
 
 namespace {
 
@@ -106,13 +159,14 @@ TEST(DubinsBlockSolver, WorkspaceLayoutIsAlignedAndDisjoint) {
     gto::DubinsBlockWork<double> w;
     EXPECT_EQ(gto::DubinsBlockWork<double>::layout(base, n, threads, 64, &w), bytes);
     const std::size_t k = n + 1, j = n;
+    const std::size_t kp = k + std::size_t(gto::dubinsReductionPad(n));  // with the identity blocks
     struct Range {
       const void* p;
       std::size_t size;
     };
-    const std::vector<Range> ranges{{w.L, k * sizeof(*w.L)},
-                                    {w.U, k * sizeof(*w.U)},      {w.P, k * sizeof(*w.P)},
-                                    {w.r, k * sizeof(*w.r)},      {w.jac, j * sizeof(*w.jac)},
+    const std::vector<Range> ranges{{w.L, kp * sizeof(*w.L)},
+                                    {w.U, kp * sizeof(*w.U)},     {w.P, kp * sizeof(*w.P)},
+                                    {w.r, kp * sizeof(*w.r)},     {w.jac, j * sizeof(*w.jac)},
                                     {w.hk, k * sizeof(*w.hk)},    {w.w, k * sizeof(*w.w)},
                                     {w.wt, k * sizeof(*w.wt)},    {w.dw, k * sizeof(*w.dw)},
                                     {w.socW, k * sizeof(*w.socW)}, {w.gw, k * sizeof(*w.gw)},
@@ -172,10 +226,11 @@ TEST(DubinsBlockSolver, WorkspaceAtN32LetsEightFloatOrFourDoubleBlocksShareAnSm)
 }
 
 // Aliasing the elimination scratch costs no bytes once n is moderate: the dead arrays
-// (23 scalars a knot) cover (n + 1) / 2 entries of 44 scalars, and the n Hessian tails of
-// 14 scalars.
-TEST(DubinsBlockSolver, EliminationScratchAddsNoWorkspaceFromN8) {
-  for (int n : {8, 16, 32, 37, 200, 1024}) {
+// (23 scalars a knot) cover (n + pad + 1) / 2 entries of 44 scalars, and the n Hessian tails
+// of 14 scalars. The reduction's identity blocks (dubinsReductionPad) add entries: at N = 8
+// or 37 (pad 8 and 11) the scratch reaches past the dead arrays, at N = 200 (pad 8) not.
+TEST(DubinsBlockSolver, EliminationScratchAddsNoWorkspaceFromN16) {
+  for (int n : {16, 32, 64, 200, 1024}) {
     const int threads = gto::dubinsBlockThreads(n);
     gto::DubinsBlockWork<float> w;
     const std::size_t bytes = gto::DubinsBlockWork<float>::layout(nullptr, n, threads, 64, nullptr);
@@ -187,6 +242,69 @@ TEST(DubinsBlockSolver, EliminationScratchAddsNoWorkspaceFromN8) {
     EXPECT_LE(elimEnd, socCEnd) << "n = " << n;
     const auto* tailEnd = reinterpret_cast<const unsigned char*>(w.tail + n);
     EXPECT_LE(tailEnd, socCEnd) << "n = " << n;
+  }
+}
+
+// The Newton system at the warm start of real edges, solved by the cyclic reduction, against
+// the assembled blocks: every residue of N mod 16 (the goal block's elimination level). Before
+// the identity blocks of dubinsReductionPad, N = 2 mod 4 left residuals of 1e-5 to 1e-3 (the
+// goal block singular to rounding, taken as regular), and odd N an exact zero pivot.
+TEST(DubinsBlockSolver, CyclicReductionSolvesTheNewtonSystemAtEveryN) {
+  const auto qs = gto::test::randomPairs(3, 808u, 1.0);
+  const std::vector<gto::DubinsCar> cars{{1.0, 1.0}};
+  for (int n = 2; n <= 40; ++n) {
+    gto::SolveOptions opt;
+    opt.intervals = n;
+    opt.starts = 0;
+    opt.dubinsWarmStart = true;
+    const int threads = gto::dubinsBlockThreads(n);
+    const gto::DubinsBlockOptions<double> bopt = gto::dubinsBlockOptions<double>(opt);
+    const std::size_t bytes = gto::DubinsBlockWork<double>::layout(nullptr, n, threads, bopt.filterCap, nullptr);
+    std::vector<unsigned char> buf(bytes + 16);
+    unsigned char* base = buf.data() + (16 - reinterpret_cast<std::uintptr_t>(buf.data()) % 16) % 16;
+    for (const EdgeQuery& q : qs) {
+      gto::DubinsNlp<double> nlp;
+      gto::DubinsPoint<double> x;
+      gto::buildEdgeStart(q, cars[0], opt, 0, &nlp, &x);
+      gto::DubinsBlockWork<double> wk;
+      gto::DubinsBlockWork<double>::layout(base, n, threads, bopt.filterCap, &wk);
+      for (int k = 0; k <= n; ++k) wk.w[k] = x.w[k];
+      const gto::DubinsBlockProblem<double> prob = gto::dubinsBlockProblem(nlp);
+      const gto::CpuBlockExec ex(threads);
+      using Solver = gto::DubinsBlockSolver<double, gto::CpuBlockExec>;
+      Solver solver(ex, prob, bopt, wk);
+      const double rel = gto::DubinsBlockSolverProbe<Solver>::kktResidual(solver, x.h, 0.1);
+      EXPECT_GE(rel, 0.0) << "N = " << n << ": a diagonal block was singular";
+      EXPECT_LE(rel, 1e-12) << "N = " << n;
+    }
+  }
+}
+
+// The warm start converges at every residue of N, in both precisions, and float lands on
+// double's optimum. Before dubinsReductionPad, on the CPU here (census of 100 random edges):
+// double failed 99 of 100 at N = 18 and every N = 2 mod 4 measured; float failed 89 at N = 9,
+// 38 at 17, 85 at 31, 73 at 63 (odd N), 47 of 60 at N = 124. Double must converge on every
+// edge; float on all but one per N (its tolerance floor: one edge here fails at N = 44).
+TEST(DubinsBlockSolver, WarmStartConvergesAtEveryResidueOfN) {
+  const auto qs = gto::test::randomPairs(8, 4242u, 2.0);
+  for (int n : {6, 9, 10, 17, 18, 31, 44, 124}) {
+    gto::SolveOptions opt;
+    opt.intervals = n;
+    opt.starts = 0;
+    opt.dubinsWarmStart = true;
+    const auto d = solveAll<double>(qs, opt, 0, false);
+    opt.precision = gto::Precision::kFloat;
+    const auto f = solveAll<float>(qs, opt, 0, false);
+    int floatFailed = 0;
+    for (std::size_t i = 0; i < qs.size(); ++i) {
+      ASSERT_EQ(d[i].status, gto::EdgeStatus::kConverged) << "double, N = " << n << ", edge " << i << ": " << d[i].message;
+      if (f[i].status != gto::EdgeStatus::kConverged) {
+        ++floatFailed;
+        continue;
+      }
+      EXPECT_LE(std::abs(f[i].cost - d[i].cost), 1e-3 * d[i].cost) << "N = " << n << ", edge " << i;
+    }
+    EXPECT_LE(floatFailed, 1) << "float, N = " << n;
   }
 }
 

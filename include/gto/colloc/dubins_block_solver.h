@@ -60,6 +60,19 @@ constexpr int kDubinsReduceWidth = 5;
 /// Largest filter the line search keeps (the oldest entry goes when it is full).
 constexpr int kDubinsFilterCap = 64;
 
+/// Identity blocks the cyclic reduction puts before block 0, so that the goal block N sits at
+/// a multiple of 16 and is eliminated at the fifth level or later. Its multipliers (the last
+/// interval's defects) meet only u_N inside it, so on its own it is singular, and after only
+/// its neighbour's elimination (a rank-one update: the null space of that knot's defect
+/// Jacobian) it still is. Eliminated at the first level it had an exact zero pivot (then the
+/// solver regularized the multipliers, which float could not resolve); at the second, a pivot
+/// at rounding level that passed as regular and made the step garbage (N = 2 mod 4: almost
+/// every edge failed, in double too); later, it is the worse conditioned the fewer knots it
+/// has absorbed (float, warm start, 40 to 80 edges: N = 124 failed 47 of 60 at a multiple of
+/// 4, 1 at 8; N = 200 17 of 50 at 8, 3 at 16; 32 gained little more). The identity blocks couple
+/// with nothing; N = 32 and other multiples of 16 get none.
+GTO_HD_INLINE constexpr int dubinsReductionPad(int n) { return ((n + 15) & ~15) - n; }
+
 /// Why a phased solve stopped without converging (the host turns it into a message).
 enum class DubinsFailure : std::uint8_t {
   kNone = 0,              ///< converged or hit the iteration limit
@@ -197,7 +210,9 @@ struct DubinsBlockWork {
   Vector<T, 3>* socC = nullptr;    ///< defects at the last trial point
   DubinsJacobianVarying<T>* jac = nullptr;  ///< defect Jacobians at the iterate (point-dependent entries)
   DubinsKnotHess<T>* hk = nullptr;          ///< Hessian parts at the iterate, per KKT block
-  Coupling* L = nullptr;  ///< coupling of block k with its left neighbour's w (reduced in place)
+  /// Coupling of block k with its left neighbour's w (reduced in place). L, U, P and r are
+  /// indexed by the reduction's position, k + dubinsReductionPad(n): the identity blocks first.
+  Coupling* L = nullptr;
   Coupling* U = nullptr;  ///< block k's right neighbour's L (its transpose couples them), kept at elimination
   /// Diagonal block k: assembled into P[k].storage(), reduced there while block k is kept,
   /// factored in place when it is eliminated.
@@ -207,7 +222,7 @@ struct DubinsBlockWork {
   Matrix<T, kDubinsKktBlock, 2>* r = nullptr;  ///< right-hand sides, solved in place
   T* partial = nullptr;  ///< reduction workspace, threads * kDubinsReduceWidth
   T* filter = nullptr;   ///< filter pairs (theta, phi), filterCap of them
-  /// (n + 1) / 2 entries (the odd blocks of the first level), used only inside factor().
+  /// elimCount(n) entries (the odd blocks of the first level), used only inside factor().
   /// They share their bytes with wt, dw, socW, dzl, dzu, dl, lamSoc and socC, which are
   /// written after factor() (by solveStep, boundSteps, trial, the correction) before they
   /// are read, so the reduction costs no shared memory of its own.
@@ -216,8 +231,8 @@ struct DubinsBlockWork {
   /// (all of them dead at the iterate, where that evaluation is made).
   DubinsHessTail<T>* tail = nullptr;
 
-  /// Entries of elim: the most blocks one level eliminates.
-  GTO_HD_INLINE static int elimCount(int n) { return (n + 1) / 2; }
+  /// Entries of elim: the most blocks one level eliminates (the identity blocks included).
+  GTO_HD_INLINE static int elimCount(int n) { return (n + dubinsReductionPad(n) + 1) / 2; }
 
   /// Lays the arrays out from base (null: only sizes) and returns the bytes they take.
   GTO_HD static std::size_t layout(void* base, int n, int threads, int filterCap, DubinsBlockWork* out) {
@@ -231,10 +246,12 @@ struct DubinsBlockWork {
     };
     DubinsBlockWork w;
     const std::size_t k = std::size_t(n) + 1, j = std::size_t(n);
-    take(w.L, k);
-    take(w.U, k);
-    take(w.P, k);
-    take(w.r, k);
+    // L, U, P and r start with the reduction's identity blocks (block k is entry k + pad).
+    const int pad = dubinsReductionPad(n);
+    take(w.L, k + pad);
+    take(w.U, k + pad);
+    take(w.P, k + pad);
+    take(w.r, k + pad);
     take(w.jac, j);
     take(w.hk, k);
     take(w.w, k);
@@ -290,6 +307,10 @@ struct DubinsPhiKeep<T, true> {
   bool phiKept_ = false;    ///< whether that point is the iterate
 };
 
+/// Test access to a solver's phases (defined by the tests only).
+template <typename Solver>
+struct DubinsBlockSolverProbe;
+
 /// The phased interior-point solver of one start; every thread of a block holds one of
 /// these (identical scalars), and all call solve() together. Float keeps the accepted point's
 /// barrier objective (0.9 of a reduction an iteration); double does not: three more live
@@ -297,6 +318,7 @@ struct DubinsPhiKeep<T, true> {
 template <typename T, typename Exec>
 class DubinsBlockSolver : private DubinsPhiKeep<T, std::is_same<T, float>::value> {
   static constexpr bool kKeepPhi = std::is_same<T, float>::value;
+  friend struct DubinsBlockSolverProbe<DubinsBlockSolver>;
 
  public:
   using Work = DubinsBlockWork<T>;       ///< workspace type
@@ -459,6 +481,12 @@ class DubinsBlockSolver : private DubinsPhiKeep<T, std::is_same<T, float>::value
 
   GTO_HD_INLINE static bool finite(T v) { return v - v == T(0); }
   GTO_HD_INLINE bool fixedVar(int k, int i) const { return i < 3 && (k == 0 || k == n_); }
+  /// Identity blocks before block 0 in the cyclic reduction (block k is entry k + pad() of L,
+  /// U, P and r). Computed, not kept: a member holds a register through the whole solve.
+  GTO_HD_INLINE int pad() const { return dubinsReductionPad(n_); }
+  /// The last position of the cyclic reduction, N + pad(): called where it is needed rather
+  /// than held (in the kernel, one more value live through factor() spilled the double one).
+  GTO_HD_INLINE int positions() const { return (n_ + 15) & ~15; }
   GTO_HD_INLINE T scaleOf(int j) const { return prob_.scale != nullptr ? prob_.scale[j] : T(1); }
   GTO_HD_INLINE bool chord() const { return prob_.cost == CostKind::kChordLength; }
 
@@ -688,11 +716,17 @@ class DubinsBlockSolver : private DubinsPhiKeep<T, std::is_same<T, float>::value
   /// Block k of the KKT matrix (ls: the least-squares multiplier system, W = I, no barrier).
   GTO_HD void assemble(T mu, T deltaW, T deltaC, bool ls) {
     const int n = n_;
-    ex_.forEach(n + 1, [&](int k) {
-      Block& D = wk_.P[k].storage();
-      Coupling& L = wk_.L[k];
+    ex_.forEach(n + 1 + pad(), [&](int item) {
+      const int k = item - pad();
+      Block& D = wk_.P[item].storage();
+      Coupling& L = wk_.L[item];
       D = Block::zero();
       L = Coupling::zero();
+      if (k < 0) {  // an identity block of the reduction, written anew: a factorization that
+        D = Block::identity();  // met a NaN must not leave one for the next attempt
+        wk_.r[item] = Matrix<T, kB, 2>::zero();
+        return;
+      }
       if (k > 0) {
         const Matrix<T, 3, kDubinsLocalVars> J = wk_.jac[k - 1].full();
         GTO_UNROLL
@@ -756,8 +790,8 @@ class DubinsBlockSolver : private DubinsPhiKeep<T, std::is_same<T, float>::value
         }
         if (fixed) D(i, i) = T(1);
       }
-      wk_.r[k].template col<0>() = rhsColumn(k, mu, ls);
-      wk_.r[k].template col<1>() = borderColumn(k, ls);
+      wk_.r[item].template col<0>() = rhsColumn(k, mu, ls);
+      wk_.r[item].template col<1>() = borderColumn(k, ls);
     });
     const T sh = h_ - prob_.hMin;
     dcorner_ = ls ? T(1) : h88_ + zh_ / sh + deltaW;
@@ -855,25 +889,31 @@ class DubinsBlockSolver : private DubinsPhiKeep<T, std::is_same<T, float>::value
   /// Factors diagonal block P on a copy in registers, then stores the factor: in place, each
   /// of the pivot search's row swaps would be a store to shared memory (some 400 in PTX for a
   /// 7 x 7 block, against 54 this way); the arithmetic is the same. False if singular.
+  /// Double factors in place: its kernel is at 255 registers, and the copy (49 more live
+  /// values at the pivot search) took it into a stack frame once the reduction's identity
+  /// blocks came (dubinsReductionPad).
   GTO_HD_INLINE static bool factorBlock(Factor& P) {
-    Factor f;
-    f.storage() = P.storage();
-    f.factorInPlace(kPivotTol);
-    P = f;
-    return f.ok();
+    if constexpr (sizeof(T) == sizeof(double)) {
+      P.factorInPlace(kPivotTol);
+      return P.ok();
+    } else {
+      Factor f;
+      f.storage() = P.storage();
+      f.factorInPlace(kPivotTol);
+      P = f;
+      return f.ok();
+    }
   }
 
   /// Factors the assembled block part by cyclic reduction; false if a pivot block is
   /// singular or not finite. Block k couples with its left neighbour o through
   /// L_k = [0 | Lc_k] (Lc_k = wk_.L[k], 7 x 4); the right neighbour's coupling is L_o^T.
   GTO_HD bool factor() {
-    const int n = n_;
-    for (int s = 1; s <= n; s *= 2) {
-      const int nOdd = (n / s + 1) / 2;  // blocks s, 3s, 5s, ... <= n
+    // Positions 0 .. positions(): the identity blocks, then blocks 0 .. N (see dubinsReductionPad).
+    for (int s = 1; s <= positions(); s *= 2) {
+      const int nOdd = (positions() / s + 1) / 2;  // blocks s, 3s, 5s, ... <= positions()
       const T okAll = minOf(nOdd, T(1), [&](int m) {
         const int i = s * (2 * m + 1);
-        // Keep the right neighbour's coupling with i: this level overwrites that L.
-        wk_.U[i] = i + s <= n ? wk_.L[i + s] : Coupling::zero();
         return Vector<T, 1>(factorBlock(wk_.P[i]) ? T(1) : T(0));
       });
       if (!(okAll > T(0))) return false;
@@ -883,6 +923,11 @@ class DubinsBlockSolver : private DubinsPhiKeep<T, std::is_same<T, float>::value
         const Factor& P = wk_.P[s * (2 * m + 1)];
         DubinsElimScratch<T>& es = wk_.elim[m];
         if (c < kC) {
+          // Keep column c of the right neighbour's coupling with odd (this level overwrites that
+          // L): here rather than with the factorization, whose registers are the kernel's peak.
+          const int odd = s * (2 * m + 1);
+          GTO_UNROLL
+          for (int r = 0; r < kB; ++r) wk_.U[odd](r, c) = odd + s <= positions() ? wk_.L[odd + s](r, c) : T(0);
           // Unit vector e_{kW + c}, written with constant indices: a register array indexed
           // by a runtime value would go to local memory on the GPU.
           BVec v;
@@ -901,7 +946,7 @@ class DubinsBlockSolver : private DubinsPhiKeep<T, std::is_same<T, float>::value
       // columns of the new coupling with e - 2s. Their odd neighbours e -+ s have the
       // scratch entries e / (2s) - 1 and e / (2s).
       constexpr int kItems = kB + kC;
-      const int nKept = n / (2 * s) + 1;
+      const int nKept = positions() / (2 * s) + 1;
       ex_.forEach(nKept * kItems, [&](int it) {
         const int q = it / kItems, e = 2 * s * q;
         const int c = it % kItems;
@@ -918,7 +963,7 @@ class DubinsBlockSolver : private DubinsPhiKeep<T, std::is_same<T, float>::value
             }
             y = y + couplingTimes(wk_.U[o], t);
           }
-          if (e + s <= n && c >= kW) {  // right neighbour o = e + s: D_e -= L_o^T P_o^-1 L_o = L_o^T b_o
+          if (e + s <= positions() && c >= kW) {  // right neighbour o = e + s: D_e -= L_o^T P_o^-1 L_o = L_o^T b_o
             const int o = e + s;
             y = y + couplingTransposeTimes(wk_.L[o], elimColumn(wk_.elim[q], c - kW));
           }
@@ -943,11 +988,10 @@ class DubinsBlockSolver : private DubinsPhiKeep<T, std::is_same<T, float>::value
 
   /// Solves the factored block part for both columns of r in place.
   GTO_HD void solveBlocks() {
-    const int n = n_;
     int sTop = 1;
-    for (int s = 1; s <= n; s *= 2) {
+    for (int s = 1; s <= positions(); s *= 2) {
       sTop = s;
-      const int nKept = n / (2 * s) + 1;
+      const int nKept = positions() / (2 * s) + 1;
       ex_.forEach(nKept * 2, [&](int it) {
         const int e = 2 * s * (it / 2), c = it % 2;
         BVec y = BVec::zero();
@@ -955,7 +999,7 @@ class DubinsBlockSolver : private DubinsPhiKeep<T, std::is_same<T, float>::value
           const int o = e - s;
           y = y + couplingTimes(wk_.U[o], wk_.P[o].solve(colAt(wk_.r[o], c)));
         }
-        if (e + s <= n) {  // L_o^T P_o^-1 r_o
+        if (e + s <= positions()) {  // L_o^T P_o^-1 r_o
           const int o = e + s;
           y = y + couplingTransposeTimes(wk_.L[o], wk_.P[o].solve(colAt(wk_.r[o], c)));
         }
@@ -969,13 +1013,13 @@ class DubinsBlockSolver : private DubinsPhiKeep<T, std::is_same<T, float>::value
       for (int i = 0; i < kB; ++i) wk_.r[0](i, c) = x[i];
     });
     for (int s = sTop; s >= 1; s /= 2) {
-      const int nOdd = (n / s + 1) / 2;
+      const int nOdd = (positions() / s + 1) / 2;
       ex_.forEach(nOdd * 2, [&](int it) {
         const int i = s * (2 * (it / 2) + 1), c = it % 2;
         BVec v = colAt(wk_.r[i], c);
         const BVec xl = colAt(wk_.r[i - s], c);
         v = v - couplingTimes(wk_.L[i], xl);
-        if (i + s <= n) {
+        if (i + s <= positions()) {
           const BVec xr = colAt(wk_.r[i + s], c);
           v = v - couplingTransposeTimes(wk_.U[i], xr);
         }
@@ -995,8 +1039,8 @@ class DubinsBlockSolver : private DubinsPhiKeep<T, std::is_same<T, float>::value
     const Vector<T, 2> sr = sum<2>(n_ + 1, [&](int k) {
       const BVec b = borderColumn(k, ls);
       Vector<T, 2> v;
-      v[0] = dot(b, BVec(wk_.r[k].template col<1>()));
-      v[1] = dot(b, BVec(wk_.r[k].template col<0>()));
+      v[0] = dot(b, BVec(wk_.r[k + pad()].template col<1>()));
+      v[1] = dot(b, BVec(wk_.r[k + pad()].template col<0>()));
       return v;
     });
     const T s = dcorner_ - sr[0];
@@ -1005,7 +1049,7 @@ class DubinsBlockSolver : private DubinsPhiKeep<T, std::is_same<T, float>::value
     if (!finite(dh)) return false;
     // x = y0 - dh y1, and the quantities of the curvature test.
     const Vector<T, kDubinsReduceWidth> q = sum<kDubinsReduceWidth>(n_ + 1, [&](int k) {
-      const BVec x = BVec(wk_.r[k].template col<0>()) - dh * BVec(wk_.r[k].template col<1>());
+      const BVec x = BVec(wk_.r[k + pad()].template col<0>()) - dh * BVec(wk_.r[k + pad()].template col<1>());
       const BVec r0 = rhsColumn(k, mu, ls);  // the assembled one, not the correction's
       Vector<T, kDubinsReduceWidth> e = Vector<T, kDubinsReduceWidth>::zero();
       T bad = T(0);
@@ -1215,8 +1259,8 @@ class DubinsBlockSolver : private DubinsPhiKeep<T, std::is_same<T, float>::value
         GTO_UNROLL
         for (int i = 0; i < 3; ++i) r0[i] = -(alpha * wk_.c[k - 1][i] + wk_.socC[k - 1][i]);
       }
-      wk_.r[k].template col<0>() = r0;
-      wk_.r[k].template col<1>() = borderColumn(k, false);
+      wk_.r[k + pad()].template col<0>() = r0;
+      wk_.r[k + pad()].template col<1>() = borderColumn(k, false);
     });
     // Re-solve with the same factorization and the same dual right-hand side.
     if (!solveStep(wk_.socW, wk_.lamSoc, mu, false)) return false;

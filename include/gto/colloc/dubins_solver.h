@@ -77,6 +77,19 @@ DubinsSolveReport dubinsReport(const DubinsBlockResult<T>& r) {
   return rep;
 }
 
+/// The phased solver's view of nlp (its mesh scale points into nlp, which must outlive it).
+template <typename T>
+DubinsBlockProblem<T> dubinsBlockProblem(const DubinsNlp<T>& nlp) {
+  DubinsBlockProblem<T> prob;
+  prob.n = nlp.n;
+  prob.start = nlp.start;
+  prob.goal = nlp.goal;
+  prob.hMin = nlp.hMin;
+  prob.cost = nlp.cost;
+  prob.scale = nlp.scale.empty() ? nullptr : nlp.scale.data();
+  return prob;
+}
+
 /// Interior-point solver with its workspace; one object can solve many problems in turn.
 template <typename T>
 class DubinsIpSolver {
@@ -100,13 +113,7 @@ class DubinsIpSolver {
     DubinsBlockWork<T>::layout(buffer_.data(), n, threads, opt_.filterCap, &wk);
     x.w.resize(n + 1);
     for (int k = 0; k <= n; ++k) wk.w[k] = x.w[k];
-    DubinsBlockProblem<T> prob;
-    prob.n = n;
-    prob.start = nlp.start;
-    prob.goal = nlp.goal;
-    prob.hMin = nlp.hMin;
-    prob.cost = nlp.cost;
-    prob.scale = nlp.scale.empty() ? nullptr : nlp.scale.data();
+    const DubinsBlockProblem<T> prob = dubinsBlockProblem(nlp);
     const CpuBlockExec ex(threads, reversed_);
     DubinsBlockSolver<T, CpuBlockExec> solver(ex, prob, opt_, wk);
     const DubinsBlockResult<T> res = solver.solve(x.h);
