@@ -297,7 +297,8 @@ TEST(DubinsBlockSolver, WarmStartConvergesAtEveryResidueOfN) {
     const auto f = solveAll<float>(qs, opt, 0, false);
     int floatFailed = 0;
     for (std::size_t i = 0; i < qs.size(); ++i) {
-      ASSERT_EQ(d[i].status, gto::EdgeStatus::kConverged) << "double, N = " << n << ", edge " << i << ": " << d[i].message;
+      ASSERT_EQ(d[i].status, gto::EdgeStatus::kConverged)
+          << "double, N = " << n << ", edge " << i << ": " << d[i].message;
       if (f[i].status != gto::EdgeStatus::kConverged) {
         ++floatFailed;
         continue;

@@ -214,8 +214,8 @@ struct DubinsBlockWork {
   /// indexed by the reduction's position, k + dubinsReductionPad(n): the identity blocks first.
   Coupling* L = nullptr;
   Coupling* U = nullptr;  ///< block k's right neighbour's L (its transpose couples them), kept at elimination
-  /// Diagonal block k: assembled into P[k].storage(), reduced there while block k is kept,
-  /// factored in place when it is eliminated.
+  /// Diagonal block k: assembled into P[k + pad].storage(), reduced there while block k is
+  /// kept, factored in place when it is eliminated.
   /// The border column (the h entries) and the assembled right-hand side are not kept:
   /// borderColumn() and rhsColumn() rebuild them from jac, hk, gw, c and the bounds.
   Factor* P = nullptr;
@@ -906,7 +906,7 @@ class DubinsBlockSolver : private DubinsPhiKeep<T, std::is_same<T, float>::value
   }
 
   /// Factors the assembled block part by cyclic reduction; false if a pivot block is
-  /// singular or not finite. Block k couples with its left neighbour o through
+  /// singular or not finite. The block at position k couples with its left neighbour o through
   /// L_k = [0 | Lc_k] (Lc_k = wk_.L[k], 7 x 4); the right neighbour's coupling is L_o^T.
   GTO_HD bool factor() {
     // Positions 0 .. positions(): the identity blocks, then blocks 0 .. N (see dubinsReductionPad).
