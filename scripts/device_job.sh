@@ -36,6 +36,6 @@ while read -r NAME SECS CMD; do
   timeout "$SECS" bash -c "$CMD" > "$R/$NAME.txt" 2>&1
   RC=$?
   T1=$(date +%s.%N)
-  echo "$NAME rc=$RC $(echo "$T1 - $T0" | bc) s" >> "$R/log.txt"
+  echo "$NAME rc=$RC $(awk -v a="$T0" -v b="$T1" 'BEGIN { printf "%.1f", b - a }') s" >> "$R/log.txt"
   tar cJf "$OUT/r.tar.xz" -C /tmp r
 done < "$HERE/$STEPS"
