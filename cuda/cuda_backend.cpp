@@ -325,6 +325,8 @@ void CudaBackend::Impl::solve(Span<const EdgeQuery> edges, Span<const DubinsCar>
         pr.goal = nlp.goal;
         pr.hMin = nlp.hMin;
         pr.h0 = x.h;
+        pr.mu0 = nlp.mu0;
+        pr.centralStart = nlp.centralStart;
         std::copy(x.w.begin(), x.w.end(), wIn + (first + std::size_t(s)) * std::size_t(n + 1));
       }
     });

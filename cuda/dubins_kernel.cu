@@ -35,6 +35,8 @@ __global__ void __launch_bounds__(256, 1) dubinsSolveKernel(const DubinsKernelAr
     prob.hMin = a.problems[p].hMin;
     prob.cost = a.cost;
     prob.scale = a.scale;
+    prob.mu0 = a.problems[p].mu0;
+    prob.centralStart = a.problems[p].centralStart;
     DubinsBlockSolver<T, CudaBlockExec> solver(ex, prob, a.opt, wk);
     const DubinsBlockResult<T> res = solver.solve(a.problems[p].h0);
     Vector<T, 4>* wout = a.wOut + std::size_t(p) * (n + 1);

@@ -18,6 +18,8 @@ struct DubinsKernelProblem {
   Vector<T, 3> goal;   ///< goal pose
   T hMin;              ///< bound of the interval length
   T h0;                ///< initial interval length
+  T mu0;               ///< initial barrier parameter
+  bool centralStart;   ///< bound multipliers start at mu0 / slack
 };
 
 /// Arguments of one launch; device pointers.

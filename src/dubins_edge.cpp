@@ -239,13 +239,22 @@ void buildEdgeStart(const EdgeQuery& q, const DubinsCar& car, const SolveOptions
     frac[n] = T(1);
   }
   x.w.resize(n + 1);
+  // Every start but the warm one begins far from the optimum: Ipopt's defaults.
+  nlp.mu0 = T(0.1);
+  nlp.centralStart = false;
   if (q.guess != nullptr)
     userGuess(*q.guess, p, n, frac, x.w.data(), &x.h);
   else if (s < opt.starts)
     guessKnots(static_cast<GuessPattern>(s), n, T(p.th0), T(p.gx), T(p.gy), T(p.thg), T(1), x.w.data(), &x.h,
                frac.data());
-  else
+  else {
     dubinsWarmStart(p, n, frac, x.w.data(), &x.h);
+    // Close to the optimum (the analytic path): a small barrier parameter, multipliers on its
+    // central path. 1.7x fewer iterations in float at N = 32 than from 0.1 and z = 1, at the
+    // same optima (docs/benchmarks.md, ninth session).
+    nlp.mu0 = T(kDubinsWarmStartMu0);
+    nlp.centralStart = true;
+  }
   // The goal heading branch is the one the guess ends on.
   const double branch = p.thg + kTwoPi * std::round((double(x.w[n].template ve<2>()) - p.thg) / kTwoPi);
   nlp.goal = Vector<T, 3>(T(p.gx), T(p.gy), T(branch));

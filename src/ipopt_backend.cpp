@@ -330,6 +330,9 @@ DubinsSolveReport IpoptBackend::solveStart(const DubinsNlp<double>& nlp, DubinsP
   o.SetNumericValue("dual_inf_tol", opt.dualTol);
   o.SetNumericValue("compl_inf_tol", opt.complTol);
   o.SetIntegerValue("max_iter", opt.maxIterations);
+  // The start's barrier parameter and multipliers, as ours begins it.
+  o.SetNumericValue("mu_init", nlp.mu0);
+  o.SetStringValue("bound_mult_init_method", nlp.centralStart ? "mu-based" : "constant");
 
   DubinsTnlp& t = *impl_->tnlp;
   t.set(nlp, x);

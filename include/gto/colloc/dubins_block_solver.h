@@ -91,6 +91,8 @@ struct DubinsBlockProblem {
   T hMin = T(0);                  ///< lower bound of the interval length
   CostKind cost = CostKind::kPathLength;  ///< objective
   const T* scale = nullptr;       ///< interval j lasts scale[j] * h (sum n); null: uniform
+  T mu0 = T(0.1);                 ///< initial barrier parameter
+  bool centralStart = false;      ///< bound multipliers start at mu0 / slack, not 1
 };
 
 /// Stopping rules of the phased solver, in the solver's arithmetic.
@@ -339,7 +341,7 @@ class DubinsBlockSolver : private DubinsPhiKeep<T, std::is_same<T, float>::value
     DubinsBlockResult<T> rep;
     h_ = h0;
     initialize();
-    T mu = T(0.1);
+    T mu = prob_.mu0;
     fc_ = 0;
     T deltaLast = T(0);  // last nonzero Hessian regularization
     const T kappaEps = T(10), kappaMu = T(0.2);
@@ -526,13 +528,15 @@ class DubinsBlockSolver : private DubinsPhiKeep<T, std::is_same<T, float>::value
       // Push controls strictly inside their bounds (Ipopt's bound_push, 1e-2).
       T& u = wk.template ve<3>();
       u = finite(u) ? gto::min(T(0.99), gto::max(T(-0.99), u)) : T(0);
-      wk_.zl[k] = T(1);
-      wk_.zu[k] = T(1);
+      // On the central path (z s = mu0) or at 1; the slacks are at least 0.01 (pushed above).
+      const bool central = prob_.centralStart;
+      wk_.zl[k] = central ? prob_.mu0 / (u + T(1)) : T(1);
+      wk_.zu[k] = central ? prob_.mu0 / (T(1) - u) : T(1);
       if (k < n) wk_.lam[k] = Vector<T, 3>::zero();
     });
     const T hPush = T(1e-2) * gto::max(T(1), prob_.hMin);
     if (!(h_ >= prob_.hMin + hPush)) h_ = prob_.hMin + hPush;
-    zh_ = T(1);
+    zh_ = prob_.centralStart ? prob_.mu0 / (h_ - prob_.hMin) : T(1);
     // Least-squares multipliers (Ipopt's default): solve [I J^T; J 0] [d; lam] = [-(g - z); 0].
     evaluate(wk_.w, false);
     gh_ = gradient(wk_.lam, false);

@@ -27,6 +27,11 @@ struct DubinsNlp {
   CostKind cost = CostKind::kPathLength;  ///< objective
   /// Interval j lasts scale[j] * h (a graded mesh; the scales sum to n). Empty: uniform.
   std::vector<T> scale;
+  /// Initial barrier parameter (Ipopt's mu_init): the default for a guess far from the optimum.
+  T mu0 = T(0.1);
+  /// Bound multipliers start on the central path, mu0 / slack (Ipopt's mu-based
+  /// bound_mult_init_method), not at 1: with a small mu0, for a guess near the optimum.
+  bool centralStart = false;
 };
 
 /// Primal-dual point of the NLP: the solver's input (primal part) and output.
@@ -87,6 +92,8 @@ DubinsBlockProblem<T> dubinsBlockProblem(const DubinsNlp<T>& nlp) {
   prob.hMin = nlp.hMin;
   prob.cost = nlp.cost;
   prob.scale = nlp.scale.empty() ? nullptr : nlp.scale.data();
+  prob.mu0 = nlp.mu0;
+  prob.centralStart = nlp.centralStart;
   return prob;
 }
 

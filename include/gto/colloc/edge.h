@@ -120,6 +120,9 @@ constexpr int kMaxIntervals = 4096;
 constexpr int kMaxStarts = 7;
 /// Smallest tolerance honoured in single precision (normalized units).
 constexpr double kFloatTolFloor = 1e-4;
+/// Initial barrier parameter of the Dubins warm start (its bound multipliers start on the
+/// central path): its guess is near the optimum, where Ipopt's 0.1 would first move it away.
+constexpr double kDubinsWarmStartMu0 = 1e-4;
 
 /// Throws std::invalid_argument if options are unusable for a whole batch (N, starts,
 /// iteration limit, tolerances); edge-level problems become per-edge statuses instead.
