@@ -60,6 +60,9 @@ constexpr int kDubinsReduceWidth = 5;
 /// Largest filter the line search keeps (the oldest entry goes when it is full).
 constexpr int kDubinsFilterCap = 64;
 
+/// The last position of the cyclic reduction over N + 1 blocks: N rounded up to a multiple of
+/// 16, where the goal block sits (see dubinsReductionPad).
+GTO_HD_INLINE constexpr int dubinsReductionPositions(int n) { return (n + 15) & ~15; }
 /// Identity blocks the cyclic reduction puts before block 0, so that the goal block N sits at
 /// a multiple of 16 and is eliminated at the fifth level or later. Its multipliers (the last
 /// interval's defects) meet only u_N inside it, so on its own it is singular, and after only
@@ -71,7 +74,7 @@ constexpr int kDubinsFilterCap = 64;
 /// has absorbed (float, warm start, 40 to 80 edges: N = 124 failed 47 of 60 at a multiple of
 /// 4, 1 at 8; N = 200 17 of 50 at 8, 3 at 16; 32 gained little more). The identity blocks couple
 /// with nothing; N = 32 and other multiples of 16 get none.
-GTO_HD_INLINE constexpr int dubinsReductionPad(int n) { return ((n + 15) & ~15) - n; }
+GTO_HD_INLINE constexpr int dubinsReductionPad(int n) { return dubinsReductionPositions(n) - n; }
 
 /// Why a phased solve stopped without converging (the host turns it into a message).
 enum class DubinsFailure : std::uint8_t {
@@ -488,7 +491,7 @@ class DubinsBlockSolver : private DubinsPhiKeep<T, std::is_same<T, float>::value
   GTO_HD_INLINE int pad() const { return dubinsReductionPad(n_); }
   /// The last position of the cyclic reduction, N + pad(): called where it is needed rather
   /// than held (in the kernel, one more value live through factor() spilled the double one).
-  GTO_HD_INLINE int positions() const { return (n_ + 15) & ~15; }
+  GTO_HD_INLINE int positions() const { return dubinsReductionPositions(n_); }
   GTO_HD_INLINE T scaleOf(int j) const { return prob_.scale != nullptr ? prob_.scale[j] : T(1); }
   GTO_HD_INLINE bool chord() const { return prob_.cost == CostKind::kChordLength; }
 
@@ -893,20 +896,14 @@ class DubinsBlockSolver : private DubinsPhiKeep<T, std::is_same<T, float>::value
   /// Factors diagonal block P on a copy in registers, then stores the factor: in place, each
   /// of the pivot search's row swaps would be a store to shared memory (some 400 in PTX for a
   /// 7 x 7 block, against 54 this way); the arithmetic is the same. False if singular.
-  /// Double factors in place: its kernel is at 255 registers, and the copy (49 more live
-  /// values at the pivot search) took it into a stack frame once the reduction's identity
-  /// blocks came (dubinsReductionPad).
+  /// (Factored in place, double ran 0.59x at N = 200 on an H100, where its workspace is in
+  /// global memory; the copy fits its 255 registers since Lu keeps a flag, not a sum.)
   GTO_HD_INLINE static bool factorBlock(Factor& P) {
-    if constexpr (sizeof(T) == sizeof(double)) {
-      P.factorInPlace(kPivotTol);
-      return P.ok();
-    } else {
-      Factor f;
-      f.storage() = P.storage();
-      f.factorInPlace(kPivotTol);
-      P = f;
-      return f.ok();
-    }
+    Factor f;
+    f.storage() = P.storage();
+    f.factorInPlace(kPivotTol);
+    P = f;
+    return f.ok();
   }
 
   /// Factors the assembled block part by cyclic reduction; false if a pivot block is

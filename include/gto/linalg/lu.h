@@ -83,6 +83,9 @@ class Lu : private detail::LuExtras<T, N, S> {
       maxAbsA = gto::abs(a[k]) > maxAbsA ? gto::abs(a[k]) : maxAbsA;
       sumAbsA += gto::abs(a[k]);
     }
+    // A flag from here on, not the sum: in a kernel at its register limit the sum would stay
+    // live (two registers in double) through the elimination below.
+    const bool finite = sumAbsA - sumAbsA == T(0);
     T minPivot = T(0), maxPivot = T(0);
     bool parity = false;
 
@@ -127,7 +130,6 @@ class Lu : private detail::LuExtras<T, N, S> {
       this->pivotRatio_ = maxPivot > T(0) ? minPivot / maxPivot : T(0);
       this->swapParity_ = parity;
     }
-    const bool finite = sumAbsA - sumAbsA == T(0);
     status_ = std::uint8_t((finite && minPivot > relTol * maxAbsA) ? FactorStatus::kOk : FactorStatus::kSingular);
   }
 
