@@ -204,6 +204,24 @@ TEST(Ipopt, SameOptimumWithChordCostOnAGradedMesh) {
   EXPECT_GE(r.ipoptConv, r.starts * 95 / 100);  // measured: all 84
 }
 
+// The Dubins warm start alone (mu0 = 1e-4, multipliers on the central path, in both solvers)
+// at N of every kind for the cyclic reduction (odd, 2 mod 4, 0 mod 4, a multiple of 16, and
+// large): the same optimum as Ipopt, an independent solver, and KKT points by the check above.
+// Before the reduction's identity blocks, ours failed almost every edge at N = 18 and most at
+// odd N in float.
+TEST(Ipopt, WarmStartSameOptimumAtEveryKindOfN) {
+  for (int n : {6, 9, 18, 32, 124}) {
+    gto::SolveOptions opt;
+    opt.intervals = n;
+    opt.starts = 0;
+    opt.dubinsWarmStart = true;
+    const Agreement r = compareStarts(randomPairs(10, 5150u + unsigned(n), 2.0), {1.0, 1.0}, opt, "warm start");
+    EXPECT_EQ(r.oursConv, r.starts) << "N = " << n;
+    EXPECT_EQ(r.ipoptConv, r.starts) << "N = " << n;
+    EXPECT_EQ(r.agree, r.bothConv) << "N = " << n;
+  }
+}
+
 // The batch interface: same statuses and, where converged, the same costs as the reference.
 TEST(Ipopt, BackendAgreesWithSerialBackend) {
   const auto qs = randomPairs(30, 77u, 2.0);
