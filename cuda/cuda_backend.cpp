@@ -5,7 +5,7 @@
 // and unpacks the finished ones while the GPU solves those in flight. A batch that would fit
 // in one chunk is still cut into kSlots, so that even a planner's round of a few hundred
 // edges has the GPU start after a quarter of the packing and leaves a quarter of the
-// unpacking after the last kernel.
+// unpacking after the last kernel; a large batch goes in chunks of about a wave.
 #include "cuda/cuda_backend.h"
 
 #include <cuda_runtime_api.h>
@@ -52,6 +52,12 @@ constexpr int kSlots = 4;
 /// Starts a chunk takes at least when a batch is cut into kSlots (a chunk costs five driver
 /// calls and two fork-joins, some tens of microseconds).
 constexpr std::size_t kMinChunkStarts = 64;
+/// Starts a chunk takes at most by default, unless one wave of resident blocks is more. On an
+/// H100 (warm start, 10^5 edges at N = 32 in float) chunks of one wave (1,056) ran 1.2x to
+/// 1.4x faster end to end than quarters of the batch: the slots then finish in order, and
+/// the host unpacks and packs while the GPU has the next chunks queued; a half wave or less
+/// loses it again to the fork-joins of packing (docs/benchmarks.md, tenth session).
+constexpr std::size_t kChunkStartsTarget = 1024;
 /// Buffer bytes (host and device, in and out) a chunk takes at most by default.
 constexpr std::size_t kMaxChunkBytes = std::size_t(128) << 20;
 /// Edges a packing or unpacking thread takes at least (an edge is one to two microseconds,
@@ -236,22 +242,24 @@ void CudaBackend::Impl::solve(Span<const EdgeQuery> edges, Span<const DubinsCar>
   const int n = opt.intervals;
   const DubinsBlockOptions<T> bopt = dubinsBlockOptions<T>(opt);
   const cuda::DubinsKernelShape shape = shapeFor<T>(n, bopt.filterCap, blockThreads, globalWork);
-  // Chunks of whole edges, at most kMaxChunkBytes of buffers (or what was asked), and a
-  // kSlots-th of the batch (but kMinChunkStarts). A chunk closes before the edge that would
+  // Chunks of whole edges, at most kMaxChunkBytes of buffers (or what was asked), a kSlots-th
+  // of the batch (but kMinChunkStarts), and kChunkStartsTarget or one wave of resident
+  // blocks, whichever is more. A chunk closes before the edge that would
   // overflow it, so it holds more than chunkStarts less one edge's starts: the margin of one
   // edge makes kSlots chunks cover the batch, where a fifth of a few edges would wait for
   // the first chunk's slot and add a whole solve to the latency.
   const ChunkLayout<T> one(1, n);
+  const std::size_t resident = std::size_t(sms) * std::size_t(std::max(1, shape.blocksPerSm));
   if (chunkStarts == 0) {
     std::size_t total = 0;  // bad edges counted too: a bound is enough
     for (const EdgeQuery& q : edges) total += std::size_t(edgeStartCount(q, opt));
     const std::size_t byMemory =
         std::clamp<std::size_t>(kMaxChunkBytes / (one.inBytes + one.outBytes), kMaxStarts, std::size_t(1) << 18);
     const std::size_t quarter = (total + kSlots - 1) / kSlots + std::size_t(kMaxStarts);
-    chunkStarts = std::min(byMemory, std::max(kMinChunkStarts, quarter));
+    const std::size_t wave = std::max(kChunkStartsTarget, resident);
+    chunkStarts = std::min(byMemory, std::max(kMinChunkStarts, std::min(quarter, wave)));
   }
   chunkStarts = std::max<std::size_t>(chunkStarts, kMaxStarts + 1);
-  const std::size_t resident = std::size_t(sms) * std::size_t(std::max(1, shape.blocksPerSm));
 
   // The mesh is the same for every edge.
   const T* scaleDev = nullptr;

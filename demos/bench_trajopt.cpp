@@ -176,6 +176,7 @@ int main(int argc, char** argv) try {
   bool dubinsWarm = false;
   int latencyBatch = 1000, latencyN = 32, latencyReps = 0, cudaThreads = 0;
   bool cudaGlobalWork = false;
+  std::size_t cudaChunkStarts = 0;
   unsigned seed = 1, threads = 0;
   po::options_description desc(
       "bench_trajopt: runtime of the batched Dubins collocation solver per backend (the seed's figures 1-3).\n"
@@ -200,6 +201,8 @@ int main(int argc, char** argv) try {
       ("latency-intervals", po::value(&latencyN)->default_value(latencyN), "N of the latency run")
       ("cuda-threads", po::value(&cudaThreads)->default_value(cudaThreads),
        "threads per block of the cuda backend (0: its default; tuning only)")
+      ("cuda-chunk-starts", po::value(&cudaChunkStarts)->default_value(cudaChunkStarts),
+       "starts per chunk of the cuda backend's pipeline (0: its default, about a wave; tuning only)")
       ("cuda-global-workspace", po::bool_switch(&cudaGlobalWork),
        "the cuda backend's solver workspace in global memory even where it fits in shared memory (tuning only)")
       ("json", po::value(&json), "write results to this JSON file")
@@ -242,6 +245,7 @@ int main(int argc, char** argv) try {
         if (auto* cu = dynamic_cast<gto::CudaBackend*>(bes.back().get())) {
           cu->setBlockThreads(cudaThreads);
           cu->setGlobalWorkspace(cudaGlobalWork);
+          cu->setChunkStarts(cudaChunkStarts);
         }
 #endif
       } catch (const std::invalid_argument& e) {
@@ -321,6 +325,7 @@ int main(int argc, char** argv) try {
       j["gpu"] = gpuName;
       j["cuda_threads"] = cudaThreads;
       j["cuda_global_workspace"] = cudaGlobalWork;
+      j["cuda_chunk_starts"] = cudaChunkStarts;
       j["kernels"] = kernels;
       for (const auto& l : latencies)
         j["latency"].push_back({{"backend", l.backend}, {"intervals", l.intervals}, {"batch", l.batch},
