@@ -52,12 +52,13 @@ constexpr int kSlots = 4;
 /// Starts a chunk takes at least when a batch is cut into kSlots (a chunk costs five driver
 /// calls and two fork-joins, some tens of microseconds).
 constexpr std::size_t kMinChunkStarts = 64;
-/// Starts a chunk takes at most by default, unless one wave of resident blocks is more. On an
-/// H100 (warm start, 10^5 edges at N = 32 in float) chunks of one wave (1,056) ran 1.2x to
-/// 1.4x faster end to end than quarters of the batch: the slots then finish in order, and
-/// the host unpacks and packs while the GPU has the next chunks queued; a half wave or less
-/// loses it again to the fork-joins of packing (docs/benchmarks.md, tenth session).
-constexpr std::size_t kChunkStartsTarget = 1024;
+/// Edges a chunk takes at most by default (all their starts), unless one wave of resident
+/// blocks is more. On an H100 (warm start alone, 10^5 edges at N = 32 in float) chunks of one
+/// wave (1,056) ran 1.16x to 1.4x faster end to end than quarters of the batch: the slots then
+/// finish in order, and the host unpacks and packs while the GPU has the next chunks queued.
+/// Half a wave lost it again to the fork-joins of packing, and so did 1,024 starts at eight
+/// starts an edge (128 edges: four packing threads; 0.72x). docs/benchmarks.md, tenth session.
+constexpr std::size_t kChunkEdgesTarget = 1024;
 /// Buffer bytes (host and device, in and out) a chunk takes at most by default.
 constexpr std::size_t kMaxChunkBytes = std::size_t(128) << 20;
 /// Edges a packing or unpacking thread takes at least (an edge is one to two microseconds,
@@ -243,8 +244,8 @@ void CudaBackend::Impl::solve(Span<const EdgeQuery> edges, Span<const DubinsCar>
   const DubinsBlockOptions<T> bopt = dubinsBlockOptions<T>(opt);
   const cuda::DubinsKernelShape shape = shapeFor<T>(n, bopt.filterCap, blockThreads, globalWork);
   // Chunks of whole edges, at most kMaxChunkBytes of buffers (or what was asked), a kSlots-th
-  // of the batch (but kMinChunkStarts), and kChunkStartsTarget or one wave of resident
-  // blocks, whichever is more. A chunk closes before the edge that would
+  // of the batch (but kMinChunkStarts), and the starts of kChunkEdgesTarget edges or one wave
+  // of resident blocks, whichever is more. A chunk closes before the edge that would
   // overflow it, so it holds more than chunkStarts less one edge's starts: the margin of one
   // edge makes kSlots chunks cover the batch, where a fifth of a few edges would wait for
   // the first chunk's slot and add a whole solve to the latency.
@@ -256,7 +257,8 @@ void CudaBackend::Impl::solve(Span<const EdgeQuery> edges, Span<const DubinsCar>
     const std::size_t byMemory =
         std::clamp<std::size_t>(kMaxChunkBytes / (one.inBytes + one.outBytes), kMaxStarts, std::size_t(1) << 18);
     const std::size_t quarter = (total + kSlots - 1) / kSlots + std::size_t(kMaxStarts);
-    const std::size_t wave = std::max(kChunkStartsTarget, resident);
+    const std::size_t perEdge = std::size_t(opt.starts + (opt.dubinsWarmStart ? 1 : 0));  // without a guess
+    const std::size_t wave = std::max(kChunkEdgesTarget * std::max<std::size_t>(perEdge, 1), resident);
     chunkStarts = std::min(byMemory, std::max(kMinChunkStarts, std::min(quarter, wave)));
   }
   chunkStarts = std::max<std::size_t>(chunkStarts, kMaxStarts + 1);

@@ -74,8 +74,8 @@ class CudaBackend final : public SteerBackend {
   /// Name of the device in use, e.g. "NVIDIA H100 80GB HBM3".
   std::string deviceName() const;
   /// Largest number of starts one chunk takes (0, the default: a quarter of the batch, but at
-  /// most 1,024 or one wave of resident blocks if more, at least 64, at most what 128 MB of
-  /// buffers hold).
+  /// most the starts of 1,024 edges or one wave of resident blocks if more, at least 64, at most
+  /// what 128 MB of buffers hold).
   void setChunkStarts(std::size_t starts) { chunkStarts_ = starts; }
   /// Threads per block (0: dubinsBlockThreads(N), the default). For tuning only: the CPU
   /// backends order their reductions by the default, so other values agree with them only
