@@ -250,8 +250,9 @@ void buildEdgeStart(const EdgeQuery& q, const DubinsCar& car, const SolveOptions
   else {
     dubinsWarmStart(p, n, frac, x.w.data(), &x.h);
     // Close to the optimum (the analytic path): a small barrier parameter, multipliers on its
-    // central path. 1.7x fewer iterations in float at N = 32 than from 0.1 and z = 1, at the
-    // same optima (docs/benchmarks.md, ninth session).
+    // central path. 1.5x fewer iterations in float at N = 32 than from 0.1 and z = 1 (8.7 ->
+    // 5.7 a start on bench_trajopt's pairs), at the same optima (docs/benchmarks.md, tenth
+    // session).
     nlp.mu0 = T(kDubinsWarmStartMu0);
     nlp.centralStart = true;
   }

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <stdexcept>
 #include <vector>
 
 #include "colloc/test_pairs.h"
@@ -360,4 +361,20 @@ TEST(DubinsBlockSolver, WarmStartBeginsOnTheCentralPathOfASmallBarrier) {
   EXPECT_LT(itSmall, itDefault);
   std::printf("warm start, 20 edges at N = 32: %d iterations from mu0 = %g on the central path, %d from 0.1\n",
               itSmall, gto::kDubinsWarmStartMu0, itDefault);
+}
+
+// An initial barrier parameter outside (0, 1] is a caller's error: a clear exception, not a
+// solve with mu = 0 (no barrier: the log terms' multipliers would be zero) or NaN.
+TEST(DubinsBlockSolver, RejectsAnUnusableInitialBarrierParameter) {
+  const auto qs = gto::test::randomPairs(1, 7u, 2.0);
+  gto::SolveOptions opt;
+  opt.intervals = 12;
+  gto::DubinsIpSolver<double> solver(opt);
+  for (const double mu0 : {0.0, -1e-3, 2.0, std::nan("")}) {
+    gto::DubinsNlp<double> nlp;
+    gto::DubinsPoint<double> x;
+    gto::buildEdgeStart(qs[0], gto::DubinsCar{1.0, 1.0}, opt, 0, &nlp, &x);
+    nlp.mu0 = mu0;
+    EXPECT_THROW(solver.solve(nlp, x), std::invalid_argument) << "mu0 = " << mu0;
+  }
 }

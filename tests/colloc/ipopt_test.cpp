@@ -222,6 +222,18 @@ TEST(Ipopt, WarmStartSameOptimumAtEveryKindOfN) {
   }
 }
 
+// The same check as ours (DubinsBlockSolver.RejectsAnUnusableInitialBarrierParameter).
+TEST(Ipopt, RejectsAnUnusableInitialBarrierParameter) {
+  gto::SolveOptions opt;
+  opt.intervals = 12;
+  gto::IpoptBackend ipopt;
+  gto::DubinsNlp<double> nlp;
+  gto::DubinsPoint<double> x;
+  gto::buildEdgeStart(randomPairs(1, 7u, 2.0)[0], gto::DubinsCar{1.0, 1.0}, opt, 0, &nlp, &x);
+  nlp.mu0 = 0.0;
+  EXPECT_THROW(ipopt.solveStart(nlp, x, opt), std::invalid_argument);
+}
+
 // The batch interface: same statuses and, where converged, the same costs as the reference.
 TEST(Ipopt, BackendAgreesWithSerialBackend) {
   const auto qs = randomPairs(30, 77u, 2.0);

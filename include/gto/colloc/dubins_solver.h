@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cstddef>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -112,6 +113,8 @@ class DubinsIpSolver {
   /// Solves nlp from the primal guess in x (w, h; multipliers are initialized here).
   /// On return x holds the last iterate, whatever the status.
   DubinsSolveReport solve(const DubinsNlp<T>& nlp, DubinsPoint<T>& x) {
+    if (!(nlp.mu0 > T(0) && nlp.mu0 <= T(1)))
+      throw std::invalid_argument("DubinsIpSolver: the initial barrier parameter mu0 must be in (0, 1]");
     const int n = nlp.n;
     const int threads = threads_ > 0 ? threads_ : dubinsBlockThreads(n);
     DubinsBlockWork<T> wk;
