@@ -257,7 +257,7 @@ void CudaBackend::Impl::solve(Span<const EdgeQuery> edges, Span<const DubinsCar>
     const std::size_t byMemory =
         std::clamp<std::size_t>(kMaxChunkBytes / (one.inBytes + one.outBytes), kMaxStarts, std::size_t(1) << 18);
     const std::size_t quarter = (total + kSlots - 1) / kSlots + std::size_t(kMaxStarts);
-    const std::size_t perEdge = std::size_t(opt.starts + (opt.dubinsWarmStart ? 1 : 0));  // without a guess
+    const std::size_t perEdge = std::size_t(edgeStartCount(EdgeQuery{}, opt));  // an edge without a guess
     const std::size_t wave = std::max(kChunkEdgesTarget * std::max<std::size_t>(perEdge, 1), resident);
     chunkStarts = std::min(byMemory, std::max(kMinChunkStarts, std::min(quarter, wave)));
   }

@@ -331,8 +331,7 @@ DubinsSolveReport IpoptBackend::solveStart(const DubinsNlp<double>& nlp, DubinsP
   o.SetNumericValue("compl_inf_tol", opt.complTol);
   o.SetIntegerValue("max_iter", opt.maxIterations);
   // The start's barrier parameter and multipliers, as ours begins it.
-  if (!(nlp.mu0 > 0.0 && nlp.mu0 <= 1.0))
-    throw std::invalid_argument("IpoptBackend: the initial barrier parameter mu0 must be in (0, 1]");
+  checkDubinsMu0(nlp, "IpoptBackend");
   o.SetNumericValue("mu_init", nlp.mu0);
   o.SetStringValue("bound_mult_init_method", nlp.centralStart ? "mu-based" : "constant");
 

@@ -83,6 +83,14 @@ DubinsSolveReport dubinsReport(const DubinsBlockResult<T>& r) {
   return rep;
 }
 
+/// Throws std::invalid_argument unless nlp's initial barrier parameter is in (0, 1] (mu0 = 0
+/// would solve without a barrier); `who` names the solver in the message.
+template <typename T>
+void checkDubinsMu0(const DubinsNlp<T>& nlp, const char* who) {
+  if (!(nlp.mu0 > T(0) && nlp.mu0 <= T(1)))
+    throw std::invalid_argument(std::string(who) + ": the initial barrier parameter mu0 must be in (0, 1]");
+}
+
 /// The phased solver's view of nlp (its mesh scale points into nlp, which must outlive it).
 template <typename T>
 DubinsBlockProblem<T> dubinsBlockProblem(const DubinsNlp<T>& nlp) {
@@ -113,8 +121,7 @@ class DubinsIpSolver {
   /// Solves nlp from the primal guess in x (w, h; multipliers are initialized here).
   /// On return x holds the last iterate, whatever the status.
   DubinsSolveReport solve(const DubinsNlp<T>& nlp, DubinsPoint<T>& x) {
-    if (!(nlp.mu0 > T(0) && nlp.mu0 <= T(1)))
-      throw std::invalid_argument("DubinsIpSolver: the initial barrier parameter mu0 must be in (0, 1]");
+    checkDubinsMu0(nlp, "DubinsIpSolver");
     const int n = nlp.n;
     const int threads = threads_ > 0 ? threads_ : dubinsBlockThreads(n);
     DubinsBlockWork<T> wk;
