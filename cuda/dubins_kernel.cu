@@ -4,6 +4,7 @@
 #include "cuda/dubins_kernel.h"
 
 #include <mutex>
+#include <type_traits>
 
 #include "cuda/block_exec_cuda.cuh"
 #include "cuda/cuda_check.h"
@@ -14,13 +15,19 @@ namespace {
 
 /// At most 256 threads (dubinsBlockThreads' cap) and one block per SM at least: lets ptxas
 /// budget 255 registers a thread (with only the first bound it capped float at 128 and
-/// spilled). Neither precision has a stack frame (ptxas, sm_90: float 242 registers, double
-/// 255; the double kernel spilled up to 32 bytes until the reductions' folds became warp
-/// shuffles), and the resources ctest keeps it so.
-template <typename T>
+/// spilled). No instantiation has a stack frame, and the resources ctest keeps it so.
+/// kSharedOnly: the workspace is in shared memory, and the pointers say so. Where the
+/// workspace may be in either (a runtime choice), every access is a generic one through a
+/// 64-bit pointer; with shared memory only, ptxas gives float 216 registers instead of 254
+/// (sm_90), which lets 9 one-warp blocks share an SM instead of 8. Double keeps the generic
+/// kernel: addressing shared memory only, ptxas spills 16 bytes of it at 255 registers.
+template <typename T, bool kSharedOnly>
 __global__ void __launch_bounds__(256, 1) dubinsSolveKernel(const DubinsKernelArgs<T> a) {
   extern __shared__ __align__(16) unsigned char smem[];
-  unsigned char* base = a.globalWork != nullptr ? a.globalWork + blockIdx.x * a.slotBytes : smem;
+  unsigned char* base = smem;
+  if constexpr (!kSharedOnly) {
+    if (a.globalWork != nullptr) base = a.globalWork + blockIdx.x * a.slotBytes;
+  }
   DubinsBlockWork<T> wk;
   DubinsBlockWork<T>::layout(base, a.n, int(blockDim.x), a.opt.filterCap, &wk);
   const CudaBlockExec ex;
@@ -45,6 +52,16 @@ __global__ void __launch_bounds__(256, 1) dubinsSolveKernel(const DubinsKernelAr
   }
 }
 
+/// The kernel a launch of T runs: float's shared-only one where the workspace is in shared
+/// memory, else the one that takes either (see dubinsSolveKernel).
+template <typename T>
+auto kernelFor(bool shared) {
+  if constexpr (std::is_same<T, float>::value)
+    return shared ? dubinsSolveKernel<T, true> : dubinsSolveKernel<T, false>;
+  else
+    return dubinsSolveKernel<T, false>;
+}
+
 /// Guards the kernels' shared-memory limits from being set between another thread's setting
 /// and its use (the occupancy query, the launch).
 std::mutex smemLimitMutex;
@@ -54,10 +71,11 @@ std::mutex smemLimitMutex;
 /// the workspace; with it in shared memory the driver picks (it must fit the blocks).
 template <typename T>
 void setKernelMemoryFor(const DubinsKernelShape& s) {
+  const auto kernel = kernelFor<T>(s.shared);
   if (s.shared)
-    GTO_CUDA_CHECK(cudaFuncSetAttribute(dubinsSolveKernel<T>, cudaFuncAttributeMaxDynamicSharedMemorySize,
-                                        int(s.workBytes)));
-  GTO_CUDA_CHECK(cudaFuncSetAttribute(dubinsSolveKernel<T>, cudaFuncAttributePreferredSharedMemoryCarveout,
+    GTO_CUDA_CHECK(
+        cudaFuncSetAttribute(kernel, cudaFuncAttributeMaxDynamicSharedMemorySize, int(s.workBytes)));
+  GTO_CUDA_CHECK(cudaFuncSetAttribute(kernel, cudaFuncAttributePreferredSharedMemoryCarveout,
                                       s.shared ? int(cudaSharedmemCarveoutDefault) : int(cudaSharedmemCarveoutMaxL1)));
 }
 
@@ -71,15 +89,17 @@ DubinsKernelShape dubinsKernelShape(int n, int filterCap, int threads, bool glob
   int dev = 0, optin = 0;
   GTO_CUDA_CHECK(cudaGetDevice(&dev));
   GTO_CUDA_CHECK(cudaDeviceGetAttribute(&optin, cudaDevAttrMaxSharedMemoryPerBlockOptin, dev));
+  // No instantiation has static shared memory: whether the workspace fits is the same for all.
+  s.shared = !globalWork && s.workBytes <= std::size_t(optin);
   cudaFuncAttributes attr;
-  GTO_CUDA_CHECK(cudaFuncGetAttributes(&attr, dubinsSolveKernel<T>));
+  GTO_CUDA_CHECK(cudaFuncGetAttributes(&attr, kernelFor<T>(s.shared)));
   s.registers = attr.numRegs;
   s.localBytes = attr.localSizeBytes;
-  s.shared = !globalWork && s.workBytes + attr.sharedSizeBytes <= std::size_t(optin);
   const std::size_t dyn = s.shared ? s.workBytes : 0;
   const std::lock_guard<std::mutex> turn(smemLimitMutex);  // the query below reads the limits
   setKernelMemoryFor<T>(s);
-  GTO_CUDA_CHECK(cudaOccupancyMaxActiveBlocksPerMultiprocessor(&s.blocksPerSm, dubinsSolveKernel<T>, s.threads, dyn));
+  GTO_CUDA_CHECK(
+      cudaOccupancyMaxActiveBlocksPerMultiprocessor(&s.blocksPerSm, kernelFor<T>(s.shared), s.threads, dyn));
   return s;
 }
 
@@ -100,7 +120,7 @@ void launchDubinsKernel(const DubinsKernelArgs<T>& a, const DubinsKernelShape& s
   // queued, not while it runs).
   const std::lock_guard<std::mutex> turn(smemLimitMutex);
   setKernelMemoryFor<T>(shape);
-  dubinsSolveKernel<T><<<grid, shape.threads, shape.shared ? shape.workBytes : 0, stream>>>(a);
+  kernelFor<T>(shape.shared)<<<grid, shape.threads, shape.shared ? shape.workBytes : 0, stream>>>(a);
   GTO_CUDA_CHECK(cudaGetLastError());
 }
 

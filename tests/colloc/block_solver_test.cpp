@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <stdexcept>
+#include <utility>
 #include <vector>
 
 #include "colloc/test_pairs.h"
@@ -148,37 +149,69 @@ TEST(DubinsBlockSolver, ThreadCountOnlyReordersReductions) {
   }
 }
 
-// The workspace layout: every array 16-byte aligned, disjoint, inside the reported size.
-TEST(DubinsBlockSolver, WorkspaceLayoutIsAlignedAndDisjoint) {
+// The workspace layout of precision T: every array 16-byte aligned, disjoint, inside the
+// reported size; the overlays only over arrays that are dead while they are used.
+template <typename T>
+void checkWorkspaceLayout() {
+  using Work = gto::DubinsBlockWork<T>;
   for (int n : {2, 31, 32, 1024, 4096}) {
     const int threads = gto::dubinsBlockThreads(n);
     EXPECT_GE(threads, 32);
     EXPECT_LE(threads, 256);
     EXPECT_EQ(threads % 32, 0);
-    const std::size_t bytes = gto::DubinsBlockWork<double>::layout(nullptr, n, threads, 64, nullptr);
+    const std::size_t bytes = Work::layout(nullptr, n, threads, 64, nullptr);
     std::vector<unsigned char> buf(bytes + 16);
     unsigned char* base = buf.data() + (16 - reinterpret_cast<std::uintptr_t>(buf.data()) % 16) % 16;
-    gto::DubinsBlockWork<double> w;
-    EXPECT_EQ(gto::DubinsBlockWork<double>::layout(base, n, threads, 64, &w), bytes);
+    Work w;
+    EXPECT_EQ(Work::layout(base, n, threads, 64, &w), bytes);
     const std::size_t k = n + 1, j = n;
     const std::size_t kp = k + std::size_t(gto::dubinsReductionPad(n));  // with the identity blocks
     struct Range {
       const void* p;
       std::size_t size;
     };
-    const std::vector<Range> ranges{{w.L, kp * sizeof(*w.L)},
-                                    {w.U, kp * sizeof(*w.U)},     {w.P, kp * sizeof(*w.P)},
-                                    {w.r, kp * sizeof(*w.r)},     {w.jac, j * sizeof(*w.jac)},
-                                    {w.hk, k * sizeof(*w.hk)},    {w.w, k * sizeof(*w.w)},
-                                    {w.wt, k * sizeof(*w.wt)},    {w.dw, k * sizeof(*w.dw)},
-                                    {w.socW, k * sizeof(*w.socW)}, {w.gw, k * sizeof(*w.gw)},
-                                    {w.zl, k * sizeof(*w.zl)},    {w.zu, k * sizeof(*w.zu)},
-                                    {w.dzl, k * sizeof(*w.dzl)},  {w.dzu, k * sizeof(*w.dzu)},
-                                    {w.lam, j * sizeof(*w.lam)},  {w.dl, j * sizeof(*w.dl)},
-                                    {w.lamSoc, j * sizeof(*w.lamSoc)}, {w.c, j * sizeof(*w.c)},
-                                    {w.socC, j * sizeof(*w.socC)},
-                                    {w.partial, threads * gto::kDubinsReduceWidth * sizeof(double)},
-                                    {w.filter, 2 * 64 * sizeof(double)}};
+    std::vector<Range> ranges{{w.L, kp * sizeof(*w.L)},
+                              {w.U, kp * sizeof(*w.U)},
+                              {w.P, kp * sizeof(*w.P)},
+                              {w.r, kp * sizeof(*w.r)},
+                              {w.jac, j * sizeof(*w.jac)},
+                              {w.w, k * sizeof(*w.w)},
+                              {w.wt, k * sizeof(*w.wt)},
+                              {w.dw, k * sizeof(*w.dw)},
+                              {w.socW, k * sizeof(*w.socW)},
+                              {w.gw, k * sizeof(*w.gw)},
+                              {w.zl, k * sizeof(*w.zl)},
+                              {w.zu, k * sizeof(*w.zu)},
+                              {w.dzl, k * sizeof(*w.dzl)},
+                              {w.dzu, k * sizeof(*w.dzu)},
+                              {w.lam, j * sizeof(*w.lam)},
+                              {w.dl, j * sizeof(*w.dl)},
+                              {w.lamSoc, j * sizeof(*w.lamSoc)},
+                              {w.c, j * sizeof(*w.c)},
+                              {w.socC, j * sizeof(*w.socC)},
+                              {w.partial, std::size_t(Work::kCompact ? gto::dubinsPartialScalars(threads)
+                                                                     : threads * gto::kDubinsReduceWidth) *
+                                              sizeof(T)},
+                              {w.filter, 2 * 64 * sizeof(T)}};
+    // The overlays may share bytes only with the arrays that are dead while they are used:
+    // the elimination scratch (during factor()) with the step arrays; in the compact layout
+    // the assembly's Hessian parts (from evaluate() to assemble()) with them too and the
+    // Hessian tails (inside evaluate()) with P, in the plain one the tails with the step
+    // arrays. The tails and the Hessian parts are used together, so they must not meet.
+    const std::vector<const void*> deadArrays{w.wt, w.dw, w.socW, w.dzl, w.dzu, w.dl, w.lamSoc, w.socC};
+    const std::vector<const void*> pOnly{w.P};
+    const Range tail{w.tail, j * sizeof(*w.tail)};
+    const Range hk{w.hk, k * sizeof(*w.hk)};
+    std::vector<std::pair<Range, const std::vector<const void*>*>> scratch{
+        {{w.elim, std::size_t(Work::elimCount(n)) * sizeof(*w.elim)}, &deadArrays},
+        {tail, Work::kCompact ? &pOnly : &deadArrays}};
+    if (Work::kCompact) {
+      ranges.push_back({w.hb, k * sizeof(*w.hb)});
+      scratch.push_back({hk, &deadArrays});
+    } else {
+      EXPECT_EQ(w.hb, nullptr);
+      ranges.push_back(hk);
+    }
     for (std::size_t a = 0; a < ranges.size(); ++a) {
       const auto* pa = static_cast<const unsigned char*>(ranges[a].p);
       EXPECT_EQ(reinterpret_cast<std::uintptr_t>(pa) % 16, 0u) << "array " << a;
@@ -189,13 +222,7 @@ TEST(DubinsBlockSolver, WorkspaceLayoutIsAlignedAndDisjoint) {
         EXPECT_TRUE(pa + ranges[a].size <= pb || pb + ranges[b].size <= pa) << "arrays " << a << ", " << b;
       }
     }
-    // The elimination scratch and the Hessian tails may overlap only the arrays that are
-    // dead while they are used (during factor(), during evaluate()).
-    const std::vector<const void*> dead{w.wt, w.dw, w.socW, w.dzl, w.dzu, w.dl, w.lamSoc, w.socC};
-    const std::vector<Range> scratch{
-        {w.elim, std::size_t(gto::DubinsBlockWork<double>::elimCount(n)) * sizeof(*w.elim)},
-        {w.tail, j * sizeof(*w.tail)}};
-    for (const Range& sc : scratch) {
+    for (const auto& [sc, dead] : scratch) {
       const auto* pe = static_cast<const unsigned char*>(sc.p);
       EXPECT_EQ(reinterpret_cast<std::uintptr_t>(pe) % 16, 0u);
       EXPECT_GE(pe, base);
@@ -203,34 +230,49 @@ TEST(DubinsBlockSolver, WorkspaceLayoutIsAlignedAndDisjoint) {
       for (const Range& r : ranges) {
         const auto* pr = static_cast<const unsigned char*>(r.p);
         const bool overlaps = !(pe + sc.size <= pr || pr + r.size <= pe);
-        const bool isDead = std::find(dead.begin(), dead.end(), r.p) != dead.end();
+        const bool isDead = std::find(dead->begin(), dead->end(), r.p) != dead->end();
         if (!isDead) {
-          EXPECT_FALSE(overlaps) << "scratch overlaps a live array, n = " << n;
+          EXPECT_FALSE(overlaps) << "an overlay meets a live array, n = " << n;
         }
       }
+    }
+    const auto* tailBegin = static_cast<const unsigned char*>(tail.p);
+    const auto* hkBegin = static_cast<const unsigned char*>(hk.p);
+    EXPECT_TRUE(tailBegin + tail.size <= hkBegin || hkBegin + hk.size <= tailBegin) << "n = " << n;
+    if (Work::kCompact) {
+      EXPECT_EQ(tail.p, static_cast<const void*>(w.P)) << "n = " << n;
+      EXPECT_LE(tailBegin + tail.size, reinterpret_cast<const unsigned char*>(w.P + kp)) << "n = " << n;
     }
   }
 }
 
+TEST(DubinsBlockSolver, WorkspaceLayoutIsAlignedAndDisjoint) {
+  checkWorkspaceLayout<float>();
+  checkWorkspaceLayout<double>();
+}
+
 // What decides the kernel's occupancy at N = 32: an H100 SM has 228 KB of shared memory and
-// reserves 1 KB a block, so 8 float blocks need at most 28,160 B each and 4 double blocks
-// 57,344 B (registers allow 8 one-warp blocks at up to 255 a thread). Float went from 36,736 B
-// (6 blocks) to 30,944 (72822bc, 7) to 27,904 (compact factors, no stored border column or
-// right-hand side: 8); double from 61,536 (3) to 55,440 (4). A change that grows the
-// workspace past these costs an edge per SM.
-TEST(DubinsBlockSolver, WorkspaceAtN32LetsEightFloatOrFourDoubleBlocksShareAnSm) {
+// reserves 1 KB a block, so 9 float blocks need at most 24,917 B each and 4 double blocks
+// 57,344 B (registers allow 9 one-warp blocks at up to 224 a thread, as the float kernel with
+// its workspace in shared memory has). Float went from 36,736 B (6 blocks) to 30,944 (72822bc,
+// 7) to 27,904 (compact factors, no stored border column or right-hand side: 8) to 24,240 (the
+// assembly's Hessian parts and the tails over dead arrays, no CPU-only partials: 9); double
+// from 61,536 (3) to 55,440 (4; double keeps the plain layout, see DubinsBlockWork::kCompact).
+// A change that grows the workspace past these costs an edge per SM.
+TEST(DubinsBlockSolver, WorkspaceAtN32LetsNineFloatOrFourDoubleBlocksShareAnSm) {
   const int n = 32, threads = gto::dubinsBlockThreads(n);
   const std::size_t smemPerSm = 228 * 1024, reserved = 1024;
   const std::size_t f = gto::DubinsBlockWork<float>::layout(nullptr, n, threads, 64, nullptr);
   const std::size_t d = gto::DubinsBlockWork<double>::layout(nullptr, n, threads, 64, nullptr);
-  EXPECT_LE(8 * (f + reserved), smemPerSm) << f << " B";
+  EXPECT_LE(9 * (f + reserved), smemPerSm) << f << " B";
   EXPECT_LE(4 * (d + reserved), smemPerSm) << d << " B";
 }
 
 // Aliasing the elimination scratch costs no bytes once n is moderate: the dead arrays
-// (23 scalars a knot) cover (n + pad + 1) / 2 entries of 44 scalars, and the n Hessian tails
-// of 14 scalars. The reduction's identity blocks (dubinsReductionPad) add entries: at N = 8
-// or 37 (pad 8 and 11) the scratch reaches past the dead arrays, at N = 200 (pad 8) not.
+// (23 scalars a knot) cover (n + pad + 1) / 2 entries of 44 scalars. The reduction's identity
+// blocks (dubinsReductionPad) add entries: at N = 8 or 37 (pad 8 and 11) the scratch reaches
+// past the dead arrays, at N = 200 (pad 8) not. The assembly's Hessian parts (26 scalars a
+// knot) reach 3 scalars a knot past them; the tails lie in P.
 TEST(DubinsBlockSolver, EliminationScratchAddsNoWorkspaceFromN16) {
   for (int n : {16, 32, 64, 200, 1024}) {
     const int threads = gto::dubinsBlockThreads(n);
@@ -242,8 +284,8 @@ TEST(DubinsBlockSolver, EliminationScratchAddsNoWorkspaceFromN16) {
     const auto* socCEnd = reinterpret_cast<const unsigned char*>(w.socC + n);
     const auto* elimEnd = reinterpret_cast<const unsigned char*>(w.elim + gto::DubinsBlockWork<float>::elimCount(n));
     EXPECT_LE(elimEnd, socCEnd) << "n = " << n;
-    const auto* tailEnd = reinterpret_cast<const unsigned char*>(w.tail + n);
-    EXPECT_LE(tailEnd, socCEnd) << "n = " << n;
+    const auto* hkEnd = reinterpret_cast<const unsigned char*>(w.hk + n + 1);
+    EXPECT_LE(hkEnd, socCEnd + 3 * sizeof(float) * std::size_t(n + 1) + 16) << "n = " << n;
   }
 }
 

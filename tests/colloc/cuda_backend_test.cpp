@@ -125,9 +125,10 @@ TEST(CudaBackend, TwoBackendsWithDifferentNShareTheKernel) {
 
 // The workspace forced into global memory at N where it fits in shared memory: the same
 // algorithm on the same layout, so the answers are those of the shared-memory launch bit for
-// bit; registers then bound the resident blocks, so there are at least as many. A backend on
-// another thread keeps launching with its workspace in shared memory meanwhile (the kernel's
-// carveout and limit are set per launch).
+// bit. In double the same kernel runs, and registers then bound the resident blocks, so there
+// are at least as many; float runs its shared-only kernel in shared memory, with fewer
+// registers than the one that takes either. A backend on another thread keeps launching with
+// its workspace in shared memory meanwhile (the kernel's carveout and limit are set per launch).
 TEST(CudaBackend, GlobalWorkspaceOnRequestIsBitIdentical) {
   GTO_REQUIRE_GPU();
   gto::CudaBackend shared, global;
@@ -146,7 +147,12 @@ TEST(CudaBackend, GlobalWorkspaceOnRequestIsBitIdentical) {
       ASSERT_TRUE(si.sharedWorkspace) << n;
       ASSERT_FALSE(gi.sharedWorkspace) << n;
       EXPECT_EQ(si.workBytes, gi.workBytes);
-      EXPECT_GE(gi.blocksPerSm, si.blocksPerSm) << n;
+      if (prec == gto::Precision::kDouble) {
+        EXPECT_GE(gi.blocksPerSm, si.blocksPerSm) << n;
+        EXPECT_EQ(gi.registers, si.registers) << n;
+      } else {
+        EXPECT_LT(si.registers, gi.registers) << n;
+      }
       std::printf("N = %d %s: %d blocks/SM with the workspace in shared memory, %d in global memory\n", n,
                   prec == gto::Precision::kFloat ? "float" : "double", si.blocksPerSm, gi.blocksPerSm);
       const auto a = shared.solve(qs, kCars, opt);
@@ -168,6 +174,31 @@ TEST(CudaBackend, GlobalWorkspaceOnRequestIsBitIdentical) {
   gto::SolveOptions opt;
   opt.intervals = 16;
   EXPECT_TRUE(global.kernelInfo(opt).sharedWorkspace);
+}
+
+// Float at N = 32 on an H100 or H200 (228 KB of shared memory and 64K registers an SM): its
+// shared-only kernel needs at most 224 registers a thread and a 24,240-byte workspace, so 9
+// one-warp blocks share an SM (8 before: 254 registers, 27,904 B). The throughput of this
+// latency-bound kernel goes with the blocks an SM holds.
+TEST(CudaBackend, FloatAtN32HoldsNineBlocksAnSm) {
+  GTO_REQUIRE_GPU();
+  gto::CudaBackend gpu;
+  gto::SolveOptions opt;
+  opt.intervals = 32;
+  opt.precision = gto::Precision::kFloat;
+  opt.starts = 0;
+  opt.dubinsWarmStart = true;
+  const auto info = gpu.kernelInfo(opt);
+  std::printf("%s, N = 32 float: %d registers, %zu B workspace, %d blocks/SM\n", gpu.deviceName().c_str(),
+              info.registers, info.workBytes, info.blocksPerSm);
+  EXPECT_TRUE(info.sharedWorkspace);
+  EXPECT_EQ(info.localBytes, 0u);
+  EXPECT_LE(info.registers, 224);
+  EXPECT_EQ(info.workBytes, 24240u);
+  const std::string name = gpu.deviceName();
+  if (name.find("H100") == std::string::npos && name.find("H200") == std::string::npos)
+    GTEST_SKIP() << "blocks per SM checked on an H100 or H200 only, not on " << name;
+  EXPECT_GE(info.blocksPerSm, 9);
 }
 
 // Small enough for compute-sanitizer's memcheck, racecheck and synccheck: odd N with fewer

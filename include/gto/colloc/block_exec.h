@@ -9,7 +9,9 @@
 ///                              every thread folds its items into one partial; the partials
 ///                              are then folded by a fixed pairwise tree (foldPartials), so
 ///                              the result (returned to all) is the same on the GPU, where
-///                              warp shuffles do the tree, and here, bit for bit up to FMA
+///                              warp shuffles do the tree, and here, bit for bit up to FMA;
+///                              partial: W scalars a warp of block-shared memory for the
+///                              kernel's fold across warps (this runner keeps its own)
 ///   single(f)                  f once (thread 0) between two barriers, e.g. a write to
 ///                              shared state that other threads read in the previous phase
 ///   threads()                  T, the block size the reductions are ordered by
@@ -18,12 +20,16 @@
 /// __syncthreads() between them.
 #pragma once
 
+#include <cstddef>
+#include <vector>
+
 #include "gto/config.h"
 #include "gto/linalg/core.h"
 
 namespace gto {
 
 /// Runs a block's phases on one CPU thread: phase k for threads 0..T-1, then phase k+1.
+/// One object per CPU thread: reduce() writes the object's own buffer.
 class CpuBlockExec {
  public:
   /// T = threads, the thread count the CUDA kernel launches the same algorithm with.
@@ -41,10 +47,16 @@ class CpuBlockExec {
       for (int k = t; k < count; k += threads_) f(k);
     }
   }
-  /// Fold of item(k) over k < count with comb(acc, v), ordered as in the kernel; partial
-  /// holds threads() * W scalars of workspace; count >= 1.
+  /// Fold of item(k) over k < count with comb(acc, v), ordered as in the kernel; count >= 1.
+  /// The kernel's workspace (W scalars a warp, for its fold across warps) is not needed here:
+  /// the per-thread partials go to this runner's own buffer, so that the block's workspace
+  /// need not hold threads() * W scalars that only the CPU would use.
   template <typename T, int W, typename Item, typename Comb>
-  Vector<T, W> reduce(int count, const Vector<T, W>& init, T* partial, Item&& item, Comb&& comb) const {
+  Vector<T, W> reduce(int count, const Vector<T, W>& init, T* /*kernel workspace*/, Item&& item,
+                      Comb&& comb) const {
+    const std::size_t bytes = std::size_t(threads_) * W * sizeof(T);
+    if (scratch_.size() * sizeof(Chunk) < bytes) scratch_.resize(bytes / sizeof(Chunk) + 1);
+    T* partial = reinterpret_cast<T*>(scratch_.data());
     for (int i = 0; i < threads_; ++i) {
       const int t = reversed_ ? threads_ - 1 - i : i;
       Vector<T, W> acc = init;
@@ -87,8 +99,12 @@ class CpuBlockExec {
   }
 
  private:
+  struct alignas(16) Chunk {
+    unsigned char bytes[16];
+  };
   int threads_;
   bool reversed_;
+  mutable std::vector<Chunk> scratch_;  ///< the partials of reduce(), threads() * W scalars
 };
 
 }  // namespace gto

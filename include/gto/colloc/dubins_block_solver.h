@@ -60,6 +60,12 @@ constexpr int kDubinsReduceWidth = 5;
 /// Largest filter the line search keeps (the oldest entry goes when it is full).
 constexpr int kDubinsFilterCap = 64;
 
+/// Scalars of reduction workspace a block of threads needs: one group of kDubinsReduceWidth a
+/// warp for the kernel's fold across warps, none for one warp (CpuBlockExec keeps its own).
+GTO_HD_INLINE constexpr int dubinsPartialScalars(int threads) {
+  return threads > 32 ? (threads + 31) / 32 * kDubinsReduceWidth : 0;
+}
+
 /// The last position of the cyclic reduction over N + 1 blocks: N rounded up to a multiple of
 /// 16, where the goal block sits (see dubinsReductionPad).
 GTO_HD_INLINE constexpr int dubinsReductionPositions(int n) { return (n + 15) & ~15; }
@@ -161,18 +167,28 @@ struct DubinsSym4 {
   }
 };
 
-/// What KKT block k takes from the Hessian of lambda^T c + f at the iterate, summed over
-/// its two intervals (k - 1 and k) in the order the assembly of the whole parts did: the
-/// knot block d2/dw_k^2, the border d2/dw_k dh and the coupling d2/dw_k dw_{k-1}.
+/// What KKT block k takes from the Hessian of lambda^T c + f at the iterate for its
+/// assembly only, summed over its two intervals (k - 1 and k) in the order the assembly of
+/// the whole parts did: the knot block d2/dw_k^2 and the coupling d2/dw_k dw_{k-1}. (The
+/// border d2/dw_k dh, which the solves read after the factorization, is kept beside it in
+/// DubinsKnotHessKept, or apart in DubinsBlockWork::hb.)
 template <typename T>
 struct DubinsKnotHess {
   DubinsSym4<T> s;   ///< d2/dw_k^2 (interval k - 1's part, then interval k's)
-  Vector<T, 4> hb;   ///< d2/dw_k dh, likewise
   Matrix<T, 4, 4> c;  ///< d2/dw_k dw_{k-1} (interval k - 1): L_k's knot rows
 };
 
-/// Interval j's share of knot j + 1's DubinsKnotHess, kept between the interval phase and
-/// the knot phase of evaluate() (in the bytes of arrays that are dead then).
+/// DubinsKnotHess with the border d2/dw_k dh beside it, for the plain layout, which keeps
+/// all three (see DubinsBlockWork::kCompact).
+template <typename T>
+struct DubinsKnotHessKept {
+  DubinsSym4<T> s;    ///< d2/dw_k^2 (interval k - 1's part, then interval k's)
+  Vector<T, 4> hb;    ///< d2/dw_k dh, likewise
+  Matrix<T, 4, 4> c;  ///< d2/dw_k dw_{k-1} (interval k - 1): L_k's knot rows
+};
+
+/// Interval j's share of knot j + 1's DubinsKnotHess and hb, kept between the interval phase
+/// and the knot phase of evaluate() (in the bytes of P, which are dead then).
 template <typename T>
 struct DubinsHessTail {
   DubinsSym4<T> s;  ///< d2/dw_{j+1}^2 of interval j
@@ -214,7 +230,24 @@ struct DubinsBlockWork {
   Vector<T, 3>* c = nullptr;       ///< defects at the iterate
   Vector<T, 3>* socC = nullptr;    ///< defects at the last trial point
   DubinsJacobianVarying<T>* jac = nullptr;  ///< defect Jacobians at the iterate (point-dependent entries)
-  DubinsKnotHess<T>* hk = nullptr;          ///< Hessian parts at the iterate, per KKT block
+  /// Float's compact layout: hk over the arrays that are dead from evaluate() to assemble(),
+  /// the Hessian tails in P's bytes, reduction workspace only for the kernel's warps. It
+  /// saves 3,664 B at N = 32 (24,240 B instead of 27,904), a ninth one-warp block per SM.
+  /// Double keeps the plain layout: its kernel is at 254 registers, and each of these changes
+  /// alone takes it into a 56-byte stack frame (ptxas, sm_90; they change how the arrays'
+  /// offsets are computed, and hk's needs a second evaluate() in the regularization loop),
+  /// for no block more per SM (4 at N = 32 either way).
+  static constexpr bool kCompact = std::is_same<T, float>::value;
+  /// What hk holds: the assembly's parts; in the plain layout, the border too.
+  using KnotHess = std::conditional_t<kCompact, DubinsKnotHess<T>, DubinsKnotHessKept<T>>;
+  /// d2/dw_k dh of lambda^T c + f at the iterate, per KKT block, in the compact layout (the
+  /// solves read it after the factorization, so it is kept apart from hk); else in hk.
+  Vector<T, 4>* hb = nullptr;
+  /// The rest of the Hessian at the iterate, per KKT block, for assemble(). In the compact
+  /// layout, it shares its bytes with the arrays that are dead from evaluate() to assemble()
+  /// (wt, dw, ... as elim does), so factor() and the step overwrite it, and a second assembly
+  /// at the same iterate (a larger regularization) evaluates it again.
+  KnotHess* hk = nullptr;
   /// Coupling of block k with its left neighbour's w (reduced in place). L, U, P and r are
   /// indexed by the reduction's position, k + dubinsReductionPad(n): the identity blocks first.
   Coupling* L = nullptr;
@@ -222,18 +255,18 @@ struct DubinsBlockWork {
   /// Diagonal block k: assembled into P[k + pad].storage(), reduced there while block k is
   /// kept, factored in place when it is eliminated.
   /// The border column (the h entries) and the assembled right-hand side are not kept:
-  /// borderColumn() and rhsColumn() rebuild them from jac, hk, gw, c and the bounds.
+  /// borderColumn() and rhsColumn() rebuild them from jac, hb, gw, c and the bounds.
   Factor* P = nullptr;
   Matrix<T, kDubinsKktBlock, 2>* r = nullptr;  ///< right-hand sides, solved in place
-  T* partial = nullptr;  ///< reduction workspace, threads * kDubinsReduceWidth
+  T* partial = nullptr;  ///< reduction workspace: dubinsPartialScalars(threads), plain layout threads * W
   T* filter = nullptr;   ///< filter pairs (theta, phi), filterCap of them
   /// elimCount(n) entries (the odd blocks of the first level), used only inside factor().
   /// They share their bytes with wt, dw, socW, dzl, dzu, dl, lamSoc and socC, which are
   /// written after factor() (by solveStep, boundSteps, trial, the correction) before they
-  /// are read, so the reduction costs no shared memory of its own.
+  /// are read (and with hk, see kCompact), so the reduction costs no shared memory of its own.
   DubinsElimScratch<T>* elim = nullptr;
-  /// n entries, used only inside evaluate() with the Hessian, over the same dead arrays
-  /// (all of them dead at the iterate, where that evaluation is made).
+  /// n entries, used only inside evaluate() with the Hessian: in the compact layout in the
+  /// bytes of P (which the next assemble() writes anew), else over the dead arrays as elim.
   DubinsHessTail<T>* tail = nullptr;
 
   /// Entries of elim: the most blocks one level eliminates (the identity blocks included).
@@ -256,16 +289,25 @@ struct DubinsBlockWork {
     take(w.L, k + pad);
     take(w.U, k + pad);
     take(w.P, k + pad);
+    if constexpr (kCompact) {
+      // The Hessian tails in P's bytes: a factor is larger than a tail, and P has more entries.
+      static_assert(sizeof(Factor) >= sizeof(DubinsHessTail<T>), "the Hessian tails must fit in P");
+      w.tail = b != nullptr ? reinterpret_cast<DubinsHessTail<T>*>(w.P) : nullptr;
+    }
     take(w.r, k + pad);
     take(w.jac, j);
-    take(w.hk, k);
+    if constexpr (kCompact)
+      take(w.hb, k);
+    else
+      take(w.hk, k);
     take(w.w, k);
     take(w.gw, k);
     take(w.zl, k);
     take(w.zu, k);
     take(w.lam, j);
     take(w.c, j);
-    // The arrays that are dead during factor(), then the elimination scratch over them.
+    // The arrays that are dead from evaluate() through factor(), then the elimination scratch
+    // and the assembly's Hessian parts (compact) or the tails (plain) over them.
     off = (off + 15) / 16 * 16;
     const std::size_t dead = off;
     take(w.wt, k);
@@ -282,9 +324,15 @@ struct DubinsBlockWork {
     take(w.elim, std::size_t(elimCount(n)));
     end = off > end ? off : end;
     off = dead;
-    take(w.tail, j);
+    if constexpr (kCompact)
+      take(w.hk, k);
+    else
+      take(w.tail, j);
     off = off > end ? off : end;
-    take(w.partial, std::size_t(threads) * kDubinsReduceWidth);
+    if constexpr (kCompact)
+      take(w.partial, std::size_t(dubinsPartialScalars(threads)));
+    else
+      take(w.partial, std::size_t(threads) * kDubinsReduceWidth);
     take(w.filter, 2 * std::size_t(filterCap));
     if (out != nullptr) *out = w;
     return (off + 15) / 16 * 16;
@@ -385,6 +433,11 @@ class DubinsBlockSolver : private DubinsPhiKeep<T, std::is_same<T, float>::value
       T deltaW = T(0), deltaC = T(0);
       bool ok = false;
       for (int attempt = 0; attempt < 60; ++attempt) {
+        // The last attempt's factorization and step overwrote the Hessian parts that the
+        // assembly reads (they share bytes, see DubinsBlockWork::hk): the same ones again.
+        if constexpr (Work::kCompact) {
+          if (attempt > 0) evaluate(wk_.w, true);
+        }
         assemble(mu, deltaW, deltaC, false);
         const bool factored = factor();
         if (factored && solveStep(wk_.dw, wk_.dl, mu, false) && curvatureOk(deltaC)) {
@@ -492,6 +545,13 @@ class DubinsBlockSolver : private DubinsPhiKeep<T, std::is_same<T, float>::value
   /// The last position of the cyclic reduction, N + pad(): called where it is needed rather
   /// than held (in the kernel, one more value live through factor() spilled the double one).
   GTO_HD_INLINE int positions() const { return dubinsReductionPositions(n_); }
+  /// Block k's d2/dw_k dh (see DubinsBlockWork::hb).
+  GTO_HD_INLINE Vector<T, 4>& hbAt(int k) const {
+    if constexpr (Work::kCompact)
+      return wk_.hb[k];
+    else
+      return wk_.hk[k].hb;
+  }
   GTO_HD_INLINE T scaleOf(int j) const { return prob_.scale != nullptr ? prob_.scale[j] : T(1); }
   GTO_HD_INLINE bool chord() const { return prob_.cost == CostKind::kChordLength; }
 
@@ -553,7 +613,7 @@ class DubinsBlockSolver : private DubinsPhiKeep<T, std::is_same<T, float>::value
   // ---- evaluation ----
 
   /// Defects and Jacobians at (w, h) into c, jac; with hess, the Hessian parts of
-  /// lam^T c + f into hk (through tail). Returns the sum of the h-h Hessian entries (with hess).
+  /// lam^T c + f into hk and hb (through tail). Returns the sum of the h-h Hessian entries (with hess).
   GTO_HD T evaluate(const Vector<T, 4>* w, bool hess) {
     const T h = h_;
     const bool chordCost = chord();
@@ -576,9 +636,8 @@ class DubinsBlockSolver : private DubinsPhiKeep<T, std::is_same<T, float>::value
       }
       // Knot j's parts stay in its slot until the knot phase below adds them to interval
       // j - 1's; knot j + 1's coupling is interval j's alone.
-      DubinsKnotHess<T>& own = wk_.hk[j];
-      own.s = DubinsSym4<T>::template upperOf<0>(ev.hess);
-      own.hb = sj * ev.hess.template block<0, 8, 4, 1>();
+      wk_.hk[j].s = DubinsSym4<T>::template upperOf<0>(ev.hess);
+      hbAt(j) = sj * ev.hess.template block<0, 8, 4, 1>();
       wk_.hk[j + 1].c = ev.hess.template block<4, 0, 4, 4>();
       DubinsHessTail<T>& tail = wk_.tail[j];
       tail.s = DubinsSym4<T>::template upperOf<4>(ev.hess);
@@ -591,7 +650,7 @@ class DubinsBlockSolver : private DubinsPhiKeep<T, std::is_same<T, float>::value
     // as the assembly of the separate parts did (the same roundings, signed zeros included).
     const int n = n_;
     ex_.forEach(n + 1, [&](int k) {
-      DubinsKnotHess<T>& hk = wk_.hk[k];
+      typename Work::KnotHess& hk = wk_.hk[k];
       DubinsSym4<T> s;
       Vector<T, 4> hb = Vector<T, 4>::zero();
       GTO_UNROLL
@@ -605,10 +664,10 @@ class DubinsBlockSolver : private DubinsPhiKeep<T, std::is_same<T, float>::value
       if (k < n) {
         GTO_UNROLL
         for (int i = 0; i < 10; ++i) s.v[i] += hk.s.v[i];
-        hb = hb + hk.hb;
+        hb = hb + hbAt(k);
       }
       hk.s = s;
-      hk.hb = hb;
+      hbAt(k) = hb;
     });
     return hSum;
   }
@@ -756,7 +815,7 @@ class DubinsBlockSolver : private DubinsPhiKeep<T, std::is_same<T, float>::value
       }
       if (!ls) {
         // The knot rows had only zeros so far: the sum of the parts is the entry.
-        const DubinsKnotHess<T>& hk = wk_.hk[k];
+        const typename Work::KnotHess& hk = wk_.hk[k];
         GTO_UNROLL
         for (int r = 0; r < 4; ++r) {
           GTO_UNROLL
@@ -809,7 +868,7 @@ class DubinsBlockSolver : private DubinsPhiKeep<T, std::is_same<T, float>::value
   GTO_HD_INLINE bool fixedRow(int k, int i) const { return (k == 0 && i < 3) || (i >= 3 && fixedVar(k, i - 3)); }
 
   /// Block k's border column (the h entries of the KKT matrix) as assemble() places it.
-  /// Rebuilt where it is needed instead of kept: jac and hk change only with the iterate.
+  /// Rebuilt where it is needed instead of kept: jac and hb change only with the iterate.
   GTO_HD_INLINE BVec borderColumn(int k, bool ls) const {
     BVec b = BVec::zero();
     if (k > 0) {
@@ -819,7 +878,7 @@ class DubinsBlockSolver : private DubinsPhiKeep<T, std::is_same<T, float>::value
     }
     if (!ls) {
       GTO_UNROLL
-      for (int r = 0; r < 4; ++r) b[3 + r] = wk_.hk[k].hb[r];
+      for (int r = 0; r < 4; ++r) b[3 + r] = hbAt(k)[r];
     }
     GTO_UNROLL
     for (int i = 0; i < kB; ++i)
