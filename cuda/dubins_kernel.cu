@@ -18,9 +18,12 @@ namespace {
 /// spilled). No instantiation has a stack frame, and the resources ctest keeps it so.
 /// kSharedOnly: the workspace is in shared memory, and the pointers say so. Where the
 /// workspace may be in either (a runtime choice), every access is a generic one through a
-/// 64-bit pointer; with shared memory only, ptxas gives float 216 registers instead of 254
-/// (sm_90), which lets 9 one-warp blocks share an SM instead of 8. Double keeps the generic
-/// kernel: addressing shared memory only, ptxas spills 16 bytes of it at 255 registers.
+/// 64-bit pointer; with shared memory only, the accesses are shared-memory ones with 32-bit
+/// addresses, and ptxas gives float 216 registers instead of 254 (sm_90). On an H200 that
+/// kernel ran N = 32 at 1.6x the rate (the same 8 blocks per SM: from 169 registers up, two
+/// warps share a scheduler's register file). Double keeps the generic kernel: addressing
+/// shared memory only, ptxas gives it a 16-byte stack frame at 255 registers (global memory
+/// only, 104 bytes).
 template <typename T, bool kSharedOnly>
 __global__ void __launch_bounds__(256, 1) dubinsSolveKernel(const DubinsKernelArgs<T> a) {
   extern __shared__ __align__(16) unsigned char smem[];

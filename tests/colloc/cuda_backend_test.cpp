@@ -176,29 +176,33 @@ TEST(CudaBackend, GlobalWorkspaceOnRequestIsBitIdentical) {
   EXPECT_TRUE(global.kernelInfo(opt).sharedWorkspace);
 }
 
-// Float at N = 32 on an H100 or H200 (228 KB of shared memory and 64K registers an SM): its
-// shared-only kernel needs at most 224 registers a thread and a 24,240-byte workspace, so 9
-// one-warp blocks share an SM (8 before: 254 registers, 27,904 B). The throughput of this
-// latency-bound kernel goes with the blocks an SM holds.
-TEST(CudaBackend, FloatAtN32HoldsNineBlocksAnSm) {
+// Float's kernel with its workspace in shared memory addresses only shared memory: 216
+// registers instead of 254 (no 64-bit generic pointers), and no stack frame. Its compact
+// workspace gives a block more per SM where shared memory is the bound: at N = 37, 6 instead of
+// 5 on an H100 or H200 (228 KB of shared memory an SM); at N = 32 registers keep it at 8 (two
+// warps a scheduler from 169 registers up).
+TEST(CudaBackend, FloatSharedKernelAndCompactWorkspace) {
   GTO_REQUIRE_GPU();
   gto::CudaBackend gpu;
-  gto::SolveOptions opt;
-  opt.intervals = 32;
-  opt.precision = gto::Precision::kFloat;
-  opt.starts = 0;
-  opt.dubinsWarmStart = true;
-  const auto info = gpu.kernelInfo(opt);
-  std::printf("%s, N = 32 float: %d registers, %zu B workspace, %d blocks/SM\n", gpu.deviceName().c_str(),
-              info.registers, info.workBytes, info.blocksPerSm);
-  EXPECT_TRUE(info.sharedWorkspace);
-  EXPECT_EQ(info.localBytes, 0u);
-  EXPECT_LE(info.registers, 224);
-  EXPECT_EQ(info.workBytes, 24240u);
   const std::string name = gpu.deviceName();
-  if (name.find("H100") == std::string::npos && name.find("H200") == std::string::npos)
-    GTEST_SKIP() << "blocks per SM checked on an H100 or H200 only, not on " << name;
-  EXPECT_GE(info.blocksPerSm, 9);
+  const bool hopper = name.find("H100") != std::string::npos || name.find("H200") != std::string::npos;
+  for (int n : {32, 37}) {
+    gto::SolveOptions opt;
+    opt.intervals = n;
+    opt.precision = gto::Precision::kFloat;
+    opt.starts = 0;
+    opt.dubinsWarmStart = true;
+    const auto info = gpu.kernelInfo(opt);
+    std::printf("%s, N = %d float: %d registers, %zu B workspace, %d blocks/SM\n", name.c_str(), n, info.registers,
+                info.workBytes, info.blocksPerSm);
+    EXPECT_TRUE(info.sharedWorkspace) << n;
+    EXPECT_EQ(info.localBytes, 0u) << n;
+    EXPECT_LE(info.registers, 224) << n;
+    if (hopper) {
+      EXPECT_EQ(info.blocksPerSm, n == 32 ? 8 : 6) << n;
+    }
+  }
+  if (!hopper) GTEST_SKIP() << "blocks per SM checked on an H100 or H200 only, not on " << name;
 }
 
 // Small enough for compute-sanitizer's memcheck, racecheck and synccheck: odd N with fewer

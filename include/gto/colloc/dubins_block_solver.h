@@ -232,7 +232,9 @@ struct DubinsBlockWork {
   DubinsJacobianVarying<T>* jac = nullptr;  ///< defect Jacobians at the iterate (point-dependent entries)
   /// Float's compact layout: hk over the arrays that are dead from evaluate() to assemble(),
   /// the Hessian tails in P's bytes, reduction workspace only for the kernel's warps. It
-  /// saves 3,664 B at N = 32 (24,240 B instead of 27,904), a ninth one-warp block per SM.
+  /// saves an eighth (3,664 B at N = 32: 24,240 B instead of 27,904), a block more per SM
+  /// where shared memory is the bound on an H100: N = 37 to 57, 65 to 73, 83 to 96, 129 to
+  /// 144, ... (N = 37: 6 instead of 5); at N = 32 registers keep one-warp blocks at 8.
   /// Double keeps the plain layout: its kernel is at 254 registers, and each of these changes
   /// alone takes it into a 56-byte stack frame (ptxas, sm_90; they change how the arrays'
   /// offsets are computed, and hk's needs a second evaluate() in the regularization loop),
