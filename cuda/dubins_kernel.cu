@@ -20,17 +20,14 @@ namespace {
 /// workspace may be in either (a runtime choice), every access is a generic one through a
 /// 64-bit pointer; with shared memory only, the accesses are shared-memory ones with 32-bit
 /// addresses, and ptxas gives float 216 registers instead of 254 (sm_90). On an H200 that
-/// kernel ran N = 32 at 1.6x the rate, with the same 8 blocks per SM: an SM's registers are
-/// four files of 16K, one a scheduler, so from 169 registers up two warps share one.
-/// kOneWarp: launched with 32 threads only, and bounded for 12 resident blocks (3 warps a
-/// scheduler): ptxas then fits float's shared-only kernel in 162 registers, still with no
-/// stack frame, and shared memory decides how many one-warp blocks an SM holds (9 at N = 32).
-/// (The generic float kernel spills 48 bytes under the same bound.) Double keeps the generic
-/// kernel: addressing shared memory only, ptxas gives it a 16-byte stack frame at 255
-/// registers (global memory only, 104 bytes).
-template <typename T, bool kSharedOnly, bool kOneWarp>
-__global__ void __launch_bounds__(kOneWarp ? 32 : 256, kOneWarp ? 12 : 1)
-    dubinsSolveKernel(const DubinsKernelArgs<T> a) {
+/// kernel ran N = 32 at 1.4x the rate (71 against 101 ms for 10^5 edges in one launch), with
+/// the same 8 blocks per SM: from 169 registers up, two warps share a scheduler's registers.
+/// Bounded for 12 one-warp blocks, __launch_bounds__(32, 12), it fits in 162 registers with no
+/// stack frame and 9 blocks share an SM at N = 32, but it ran 1.48x slower (105 ms; 768e852).
+/// Double keeps the generic kernel: addressing shared memory only, ptxas gives it a 16-byte
+/// stack frame at 255 registers (global memory only, 104 bytes).
+template <typename T, bool kSharedOnly>
+__global__ void __launch_bounds__(256, 1) dubinsSolveKernel(const DubinsKernelArgs<T> a) {
   extern __shared__ __align__(16) unsigned char smem[];
   unsigned char* base = smem;
   if constexpr (!kSharedOnly) {
@@ -60,17 +57,14 @@ __global__ void __launch_bounds__(kOneWarp ? 32 : 256, kOneWarp ? 12 : 1)
   }
 }
 
-/// The kernel a launch of T with `threads` a block runs: float's shared-only one where the
-/// workspace is in shared memory (its one-warp form for 32 threads), else the one that takes
-/// either (see dubinsSolveKernel).
+/// The kernel a launch of T runs: float's shared-only one where the workspace is in shared
+/// memory, else the one that takes either (see dubinsSolveKernel).
 template <typename T>
-auto kernelFor(bool shared, int threads) {
-  if constexpr (std::is_same<T, float>::value) {
-    if (!shared) return dubinsSolveKernel<T, false, false>;
-    return threads == 32 ? dubinsSolveKernel<T, true, true> : dubinsSolveKernel<T, true, false>;
-  } else {
-    return dubinsSolveKernel<T, false, false>;
-  }
+auto kernelFor(bool shared) {
+  if constexpr (std::is_same<T, float>::value)
+    return shared ? dubinsSolveKernel<T, true> : dubinsSolveKernel<T, false>;
+  else
+    return dubinsSolveKernel<T, false>;
 }
 
 /// Guards the kernels' shared-memory limits from being set between another thread's setting
@@ -82,7 +76,7 @@ std::mutex smemLimitMutex;
 /// the workspace; with it in shared memory the driver picks (it must fit the blocks).
 template <typename T>
 void setKernelMemoryFor(const DubinsKernelShape& s) {
-  const auto kernel = kernelFor<T>(s.shared, s.threads);
+  const auto kernel = kernelFor<T>(s.shared);
   if (s.shared)
     GTO_CUDA_CHECK(
         cudaFuncSetAttribute(kernel, cudaFuncAttributeMaxDynamicSharedMemorySize, int(s.workBytes)));
@@ -103,14 +97,14 @@ DubinsKernelShape dubinsKernelShape(int n, int filterCap, int threads, bool glob
   // No instantiation has static shared memory: whether the workspace fits is the same for all.
   s.shared = !globalWork && s.workBytes <= std::size_t(optin);
   cudaFuncAttributes attr;
-  GTO_CUDA_CHECK(cudaFuncGetAttributes(&attr, kernelFor<T>(s.shared, s.threads)));
+  GTO_CUDA_CHECK(cudaFuncGetAttributes(&attr, kernelFor<T>(s.shared)));
   s.registers = attr.numRegs;
   s.localBytes = attr.localSizeBytes;
   const std::size_t dyn = s.shared ? s.workBytes : 0;
   const std::lock_guard<std::mutex> turn(smemLimitMutex);  // the query below reads the limits
   setKernelMemoryFor<T>(s);
   GTO_CUDA_CHECK(
-      cudaOccupancyMaxActiveBlocksPerMultiprocessor(&s.blocksPerSm, kernelFor<T>(s.shared, s.threads), s.threads, dyn));
+      cudaOccupancyMaxActiveBlocksPerMultiprocessor(&s.blocksPerSm, kernelFor<T>(s.shared), s.threads, dyn));
   return s;
 }
 
@@ -131,7 +125,7 @@ void launchDubinsKernel(const DubinsKernelArgs<T>& a, const DubinsKernelShape& s
   // queued, not while it runs).
   const std::lock_guard<std::mutex> turn(smemLimitMutex);
   setKernelMemoryFor<T>(shape);
-  kernelFor<T>(shape.shared, shape.threads)<<<grid, shape.threads, shape.shared ? shape.workBytes : 0, stream>>>(a);
+  kernelFor<T>(shape.shared)<<<grid, shape.threads, shape.shared ? shape.workBytes : 0, stream>>>(a);
   GTO_CUDA_CHECK(cudaGetLastError());
 }
 

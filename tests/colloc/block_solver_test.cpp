@@ -252,14 +252,14 @@ TEST(DubinsBlockSolver, WorkspaceLayoutIsAlignedAndDisjoint) {
 }
 
 // What decides the kernel's occupancy: an H100 SM has 228 KB of shared memory and reserves
-// 1 KB a block, and its registers are four files of 16K, one a scheduler. Float's one-warp
-// kernel (162 registers, three warps a scheduler: 12 blocks) leaves shared memory the bound:
-// at N = 32, 9 float blocks need at most 24,917 B each, and 4 double blocks (254 registers,
-// two warps a scheduler) 57,344 B. Float went from 36,736 B (6 blocks) to 30,944 (72822bc, 7)
-// to 27,904 (compact factors, no stored border column or right-hand side: 8) to 24,240 (the
-// compact layout: 9); double from 61,536 (3) to 55,440 (4). At N = 37 the compact layout has
-// 33,440 B, 6 blocks (38,032 B and 5 in the plain one). A change that grows the workspace past
-// these costs an edge per SM.
+// 1 KB a block, and its registers are four files of 16K, one a scheduler, so at 169 to 255
+// registers a thread two warps share a scheduler, 8 one-warp blocks an SM (with 216, float's
+// shared-only kernel, too). At N = 32, 8 float blocks need at most 28,160 B each and 4 double
+// blocks 57,344 B: float went from 36,736 B (6 blocks) to 30,944 (72822bc, 7) to 27,904 (compact
+// factors, no stored border column or right-hand side: 8) to 24,240 (the compact layout);
+// double from 61,536 (3) to 55,440 (4). The compact layout adds a block where shared memory is
+// the bound, as at N = 37: 33,440 B, 6 blocks (38,032 B and 5 in the plain layout). A change
+// that grows the workspace past these costs an edge per SM.
 TEST(DubinsBlockSolver, WorkspaceKeepsItsBlocksPerSmAtN32AndN37) {
   const std::size_t smemPerSm = 228 * 1024, reserved = 1024;
   auto bytes = [](auto zero, int n) {
@@ -267,7 +267,7 @@ TEST(DubinsBlockSolver, WorkspaceKeepsItsBlocksPerSmAtN32AndN37) {
     return gto::DubinsBlockWork<T>::layout(nullptr, n, gto::dubinsBlockThreads(n), 64, nullptr);
   };
   const std::size_t f32 = bytes(0.0f, 32), d32 = bytes(0.0, 32), f37 = bytes(0.0f, 37);
-  EXPECT_LE(9 * (f32 + reserved), smemPerSm) << f32 << " B";
+  EXPECT_LE(8 * (f32 + reserved), smemPerSm) << f32 << " B";
   EXPECT_LE(4 * (d32 + reserved), smemPerSm) << d32 << " B";
   EXPECT_LE(6 * (f37 + reserved), smemPerSm) << f37 << " B";
 }

@@ -176,18 +176,17 @@ TEST(CudaBackend, GlobalWorkspaceOnRequestIsBitIdentical) {
   EXPECT_TRUE(global.kernelInfo(opt).sharedWorkspace);
 }
 
-// Float's kernel with its workspace in shared memory addresses only shared memory (no 64-bit
-// generic pointers), and its one-warp form is bounded for 12 blocks an SM: at most 168
-// registers (three warps a scheduler; 162 from ptxas), no stack frame. Shared memory then
-// decides the blocks an SM holds, on an H100 or H200 (228 KB an SM): 12 at N = 16 (registers),
-// 9 at N = 32 (24,240 B; 8 before), 6 at N = 37 (33,440 B; 5 in the plain layout). Multi-warp
-// blocks (N = 64) take the kernel without that bound.
+// Float's kernel with its workspace in shared memory addresses only shared memory: 216
+// registers instead of 254 (no 64-bit generic pointers), and no stack frame. Its compact
+// workspace gives a block more per SM where shared memory is the bound: at N = 37, 6 instead of
+// 5 on an H100 or H200 (228 KB of shared memory an SM); at N = 32 registers keep it at 8 (two
+// warps a scheduler from 169 registers up).
 TEST(CudaBackend, FloatSharedKernelAndCompactWorkspace) {
   GTO_REQUIRE_GPU();
   gto::CudaBackend gpu;
   const std::string name = gpu.deviceName();
   const bool hopper = name.find("H100") != std::string::npos || name.find("H200") != std::string::npos;
-  for (int n : {16, 32, 37, 64}) {
+  for (int n : {32, 37}) {
     gto::SolveOptions opt;
     opt.intervals = n;
     opt.precision = gto::Precision::kFloat;
@@ -198,9 +197,9 @@ TEST(CudaBackend, FloatSharedKernelAndCompactWorkspace) {
                 info.workBytes, info.blocksPerSm);
     EXPECT_TRUE(info.sharedWorkspace) << n;
     EXPECT_EQ(info.localBytes, 0u) << n;
-    EXPECT_LE(info.registers, n == 64 ? 255 : 168) << n;
+    EXPECT_LE(info.registers, 224) << n;
     if (hopper) {
-      EXPECT_EQ(info.blocksPerSm, n == 16 ? 12 : n == 32 ? 9 : n == 37 ? 6 : 4) << n;
+      EXPECT_EQ(info.blocksPerSm, n == 32 ? 8 : 6) << n;
     }
   }
   if (!hopper) GTEST_SKIP() << "blocks per SM checked on an H100 or H200 only, not on " << name;
