@@ -179,7 +179,9 @@ struct DubinsKnotHess {
 };
 
 /// DubinsKnotHess with the border d2/dw_k dh beside it, for the plain layout, which keeps
-/// all three (see DubinsBlockWork::kCompact).
+/// all three (see DubinsBlockWork::kCompact). Its own struct, not a derived one, so that its
+/// members keep the order they had before the compact layout: double's kernel, at its register
+/// limit, is the same code as before.
 template <typename T>
 struct DubinsKnotHessKept {
   DubinsSym4<T> s;    ///< d2/dw_k^2 (interval k - 1's part, then interval k's)
