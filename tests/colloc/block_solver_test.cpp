@@ -64,6 +64,45 @@ struct DubinsBlockSolverProbe {
     }
     return res / (aMax * xMax + rMax);
   }
+
+  /// The assembled blocks (every position's P storage, L and r), as bytes.
+  static std::vector<unsigned char> assembledBytes(const Solver& s) {
+    std::vector<unsigned char> out;
+    auto put = [&](const auto& v) {
+      const auto* b = reinterpret_cast<const unsigned char*>(&v);
+      out.insert(out.end(), b, b + sizeof(v));
+    };
+    for (int i = 0; i <= s.positions(); ++i) {
+      put(s.wk_.P[i].packedLu());
+      put(s.wk_.L[i]);
+      put(s.wk_.r[i]);
+    }
+    return out;
+  }
+
+  /// A failed regularization attempt and the next one, at the start point: the assembly of
+  /// attempt 0, then the same system after a factorization and a step (which overwrite what
+  /// shares bytes with them), assembled again as is (`stale`) and as attempt 1 does (`retry`).
+  struct Assemblies {
+    std::vector<unsigned char> first, stale, retry;
+  };
+  static Assemblies retryAssemblies(Solver& s, double h0, double mu) {
+    using T = typename Solver::BVec::Scalar;
+    s.h_ = T(h0);
+    s.initialize();
+    s.h88_ = s.evaluate(s.wk_.w, true);
+    s.gh_ = s.gradient(s.wk_.lam, true);
+    Assemblies a;
+    s.assembleAttempt(0, T(mu), T(0), T(0));
+    a.first = assembledBytes(s);
+    if (s.factor()) s.solveStep(s.wk_.dw, s.wk_.dl, T(mu), false);
+    s.assemble(T(mu), T(0), T(0), false);
+    a.stale = assembledBytes(s);
+    s.factor();
+    s.assembleAttempt(1, T(mu), T(0), T(0));
+    a.retry = assembledBytes(s);
+    return a;
+  }
 };
 
 }  // namespace gto
@@ -336,6 +375,47 @@ TEST(DubinsBlockSolver, CyclicReductionSolvesTheNewtonSystemAtEveryN) {
       }
     }
   }
+}
+
+// A second regularization attempt assembles the same Newton system as the first, bit for bit,
+// though the factorization and the step between them overwrite the compact layout's Hessian
+// parts (float): assembled again without evaluating them anew, the system differs there (so
+// the check has teeth), and not in double's plain layout, which keeps them.
+template <typename T>
+void checkRetryAssembly() {
+  const auto qs = gto::test::randomPairs(4, 909u, 1.0);
+  const std::vector<gto::DubinsCar> cars{{1.0, 1.0}};
+  for (int n : {9, 32, 37}) {
+    gto::SolveOptions opt;
+    opt.intervals = n;
+    opt.starts = 0;
+    opt.dubinsWarmStart = true;
+    const int threads = gto::dubinsBlockThreads(n);
+    const gto::DubinsBlockOptions<T> bopt = gto::dubinsBlockOptions<T>(opt);
+    const std::size_t bytes = gto::DubinsBlockWork<T>::layout(nullptr, n, threads, bopt.filterCap, nullptr);
+    std::vector<unsigned char> buf(bytes + 16);
+    unsigned char* base = buf.data() + (16 - reinterpret_cast<std::uintptr_t>(buf.data()) % 16) % 16;
+    for (const EdgeQuery& q : qs) {
+      gto::DubinsNlp<T> nlp;
+      gto::DubinsPoint<T> x;
+      gto::buildEdgeStart(q, cars[0], opt, 0, &nlp, &x);
+      gto::DubinsBlockWork<T> wk;
+      gto::DubinsBlockWork<T>::layout(base, n, threads, bopt.filterCap, &wk);
+      for (int k = 0; k <= n; ++k) wk.w[k] = x.w[k];
+      const gto::DubinsBlockProblem<T> prob = gto::dubinsBlockProblem(nlp);
+      const gto::CpuBlockExec ex(threads);
+      using Solver = gto::DubinsBlockSolver<T, gto::CpuBlockExec>;
+      Solver solver(ex, prob, bopt, wk);
+      const auto a = gto::DubinsBlockSolverProbe<Solver>::retryAssemblies(solver, double(x.h), double(prob.mu0));
+      EXPECT_TRUE(a.retry == a.first) << "N = " << n;
+      EXPECT_EQ(a.stale == a.first, !gto::DubinsBlockWork<T>::kCompact) << "N = " << n;
+    }
+  }
+}
+
+TEST(DubinsBlockSolver, RegularizationRetryAssemblesTheSameSystem) {
+  checkRetryAssembly<float>();
+  checkRetryAssembly<double>();
 }
 
 // The warm start converges at every residue of N, in both precisions, and float lands on

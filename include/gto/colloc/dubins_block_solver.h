@@ -437,12 +437,7 @@ class DubinsBlockSolver : private DubinsPhiKeep<T, std::is_same<T, float>::value
       T deltaW = T(0), deltaC = T(0);
       bool ok = false;
       for (int attempt = 0; attempt < 60; ++attempt) {
-        // The last attempt's factorization and step overwrote the Hessian parts that the
-        // assembly reads (they share bytes, see DubinsBlockWork::hk): the same ones again.
-        if constexpr (Work::kCompact) {
-          if (attempt > 0) evaluate(wk_.w, true);
-        }
-        assemble(mu, deltaW, deltaC, false);
+        assembleAttempt(attempt, mu, deltaW, deltaC);
         const bool factored = factor();
         if (factored && solveStep(wk_.dw, wk_.dl, mu, false) && curvatureOk(deltaC)) {
           ok = true;
@@ -866,6 +861,17 @@ class DubinsBlockSolver : private DubinsPhiKeep<T, std::is_same<T, float>::value
     const T sh = h_ - prob_.hMin;
     dcorner_ = ls ? T(1) : h88_ + zh_ / sh + deltaW;
     rh_ = ls ? -(gh_ - zh_) : -(gh_ - mu / sh);
+  }
+
+  /// The Newton system of regularization attempt `attempt` at the iterate. After the first,
+  /// the last attempt's factorization and step have overwritten the Hessian parts that the
+  /// assembly reads where they share bytes (DubinsBlockWork::hk): they are evaluated again,
+  /// the same ones, since the iterate has not moved.
+  GTO_HD_INLINE void assembleAttempt(int attempt, T mu, T deltaW, T deltaC) {
+    if constexpr (Work::kCompact) {
+      if (attempt > 0) evaluate(wk_.w, true);
+    }
+    assemble(mu, deltaW, deltaC, false);
   }
 
   /// Identity row i of block k: a fixed variable, or one of block 0's unused multipliers.
