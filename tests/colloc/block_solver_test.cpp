@@ -112,6 +112,12 @@ namespace {
 using gto::EdgeQuery;
 using gto::EdgeResult;
 
+/// `bytes` of zeros in buf from a 16-byte boundary (the alignment the layout assumes).
+unsigned char* alignedWorkspace(std::vector<unsigned char>& buf, std::size_t bytes) {
+  buf.assign(bytes + 16, 0);
+  return buf.data() + (16 - reinterpret_cast<std::uintptr_t>(buf.data()) % 16) % 16;
+}
+
 /// Solves every pair with a solver of the given thread count and order.
 template <typename T>
 std::vector<EdgeResult> solveAll(const std::vector<EdgeQuery>& qs, const gto::SolveOptions& opt, int threads,
@@ -199,8 +205,8 @@ void checkWorkspaceLayout() {
     EXPECT_LE(threads, 256);
     EXPECT_EQ(threads % 32, 0);
     const std::size_t bytes = Work::layout(nullptr, n, threads, 64, nullptr);
-    std::vector<unsigned char> buf(bytes + 16);
-    unsigned char* base = buf.data() + (16 - reinterpret_cast<std::uintptr_t>(buf.data()) % 16) % 16;
+    std::vector<unsigned char> buf;
+    unsigned char* base = alignedWorkspace(buf, bytes);
     Work w;
     EXPECT_EQ(Work::layout(base, n, threads, 64, &w), bytes);
     const std::size_t k = n + 1, j = n;
@@ -321,8 +327,8 @@ TEST(DubinsBlockSolver, EliminationScratchAddsNoWorkspaceFromN16) {
     const int threads = gto::dubinsBlockThreads(n);
     gto::DubinsBlockWork<float> w;
     const std::size_t bytes = gto::DubinsBlockWork<float>::layout(nullptr, n, threads, 64, nullptr);
-    std::vector<unsigned char> buf(bytes + 16);
-    unsigned char* base = buf.data() + (16 - reinterpret_cast<std::uintptr_t>(buf.data()) % 16) % 16;
+    std::vector<unsigned char> buf;
+    unsigned char* base = alignedWorkspace(buf, bytes);
     gto::DubinsBlockWork<float>::layout(base, n, threads, 64, &w);
     const auto* socCEnd = reinterpret_cast<const unsigned char*>(w.socC + n);
     const auto* elimEnd = reinterpret_cast<const unsigned char*>(w.elim + gto::DubinsBlockWork<float>::elimCount(n));
@@ -348,8 +354,8 @@ TEST(DubinsBlockSolver, CyclicReductionSolvesTheNewtonSystemAtEveryN) {
     const int threads = gto::dubinsBlockThreads(n);
     const gto::DubinsBlockOptions<double> bopt = gto::dubinsBlockOptions<double>(opt);
     const std::size_t bytes = gto::DubinsBlockWork<double>::layout(nullptr, n, threads, bopt.filterCap, nullptr);
-    std::vector<unsigned char> buf(bytes + 16);
-    unsigned char* base = buf.data() + (16 - reinterpret_cast<std::uintptr_t>(buf.data()) % 16) % 16;
+    std::vector<unsigned char> buf;
+    unsigned char* base = alignedWorkspace(buf, bytes);
     for (const EdgeQuery& q : qs) {
       gto::DubinsNlp<double> nlp;
       gto::DubinsPoint<double> x;
@@ -393,8 +399,8 @@ void checkRetryAssembly() {
     const int threads = gto::dubinsBlockThreads(n);
     const gto::DubinsBlockOptions<T> bopt = gto::dubinsBlockOptions<T>(opt);
     const std::size_t bytes = gto::DubinsBlockWork<T>::layout(nullptr, n, threads, bopt.filterCap, nullptr);
-    std::vector<unsigned char> buf(bytes + 16);
-    unsigned char* base = buf.data() + (16 - reinterpret_cast<std::uintptr_t>(buf.data()) % 16) % 16;
+    std::vector<unsigned char> buf;
+    unsigned char* base = alignedWorkspace(buf, bytes);
     for (const EdgeQuery& q : qs) {
       gto::DubinsNlp<T> nlp;
       gto::DubinsPoint<T> x;
