@@ -43,6 +43,8 @@ struct Slot {
   std::size_t edgeBegin = 0, edgeEnd = 0;
   std::vector<std::size_t> first;  // first problem of each edge of the chunk (npos: bad)
   int count = 0;
+  bool hostKnots = false;    // some problem's knots come from the host
+  bool deviceKnots = false;  // some problem's knots are sampled on the device (warm starts)
   bool busy = false;
 };
 
@@ -69,19 +71,33 @@ double msSince(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
-/// Byte offsets of a chunk of `count` problems in the in and out buffers.
+/// Byte offsets of a chunk of `count` problems in the in and out buffers. The knots come
+/// last in the in buffer: a chunk whose knots are all sampled on the device (warm starts)
+/// uploads only its problems.
 template <typename T>
 struct ChunkLayout {
   std::size_t problems = 0, wIn = 0, inBytes = 0;  // in: problems, then knots
-  std::size_t wOut = 0, results = 0, outBytes = 0;  // out: knots, then results
+  std::size_t wOut = 0, results = 0, defects = 0, outBytes = 0;  // out: knots, results, defects
   ChunkLayout(std::size_t count, int n) {
     const std::size_t knots = count * std::size_t(n + 1) * sizeof(Vector<T, 4>);
     wIn = alignUp(count * sizeof(cuda::DubinsKernelProblem<T>));
     inBytes = alignUp(wIn + knots);
     results = alignUp(knots);
-    outBytes = alignUp(results + count * sizeof(DubinsBlockResult<T>));
+    defects = alignUp(results + count * sizeof(DubinsBlockResult<T>));
+    outBytes = alignUp(defects + count * sizeof(DubinsDefectMax));
   }
 };
+
+/// Copies bytes to dev unless they are what the last copy put there (cache): a planner's
+/// calls all have the same mesh.
+void uploadCached(DeviceBuffer& dev, std::vector<unsigned char>& cache, const void* bytes, std::size_t size) {
+  const auto* b = static_cast<const unsigned char*>(bytes);
+  if (cache.size() == size && std::equal(cache.begin(), cache.end(), b)) return;
+  cache.clear();  // invalid until the copy succeeds
+  dev.reserve(size);
+  GTO_CUDA_CHECK(cudaMemcpy(dev.data(), bytes, size, cudaMemcpyHostToDevice));
+  cache.assign(b, b + size);
+}
 
 }  // namespace
 
@@ -90,7 +106,8 @@ struct CudaBackend::Impl {
   std::string name;
   std::size_t totalMem = 0;
   Slot slots[kSlots];
-  DeviceBuffer dScale;
+  DeviceBuffer dScale, dFrac;
+  std::vector<unsigned char> scaleCache, fracCache;  // what dScale and dFrac hold
   CudaSolveTimings timings;
   /// The last launch shape and what it was for: a shape takes five driver calls, and a
   /// planner's calls all have the same one.
@@ -267,10 +284,12 @@ void CudaBackend::Impl::solve(Span<const EdgeQuery> edges, Span<const DubinsCar>
   const T* scaleDev = nullptr;
   const std::vector<T> scale = edgeMeshScales<T>(opt);
   if (!scale.empty()) {
-    dScale.reserve(scale.size() * sizeof(T));
-    GTO_CUDA_CHECK(cudaMemcpy(dScale.data(), scale.data(), scale.size() * sizeof(T), cudaMemcpyHostToDevice));
+    uploadCached(dScale, scaleCache, scale.data(), scale.size() * sizeof(T));
     scaleDev = reinterpret_cast<const T*>(dScale.data());
   }
+  const std::vector<T> frac = edgeKnotFractions<T>(opt);
+  uploadCached(dFrac, fracCache, frac.data(), frac.size() * sizeof(T));
+  const T* fracDev = reinterpret_cast<const T*>(dFrac.data());
 
   timings = CudaSolveTimings();
   auto finish = [&](Slot& slot) {
@@ -284,13 +303,16 @@ void CudaBackend::Impl::solve(Span<const EdgeQuery> edges, Span<const DubinsCar>
     const ChunkLayout<T> lay(std::size_t(slot.count), n);
     const auto* wOut = reinterpret_cast<const Vector<T, 4>*>(slot.hOut.data() + lay.wOut);
     const auto* res = reinterpret_cast<const DubinsBlockResult<T>*>(slot.hOut.data() + lay.results);
+    const auto* defects = reinterpret_cast<const DubinsDefectMax*>(slot.hOut.data() + lay.defects);
     parallelFor(slot.edgeBegin, slot.edgeEnd, kMinEdgesPerThread, [&](std::size_t i) {
       const std::size_t first = slot.first[i - slot.edgeBegin];
       out[i] = solveDubinsEdgeFrom<T>(edges[i], cars, opt, [&](int s, const DubinsNlp<T>&, DubinsPoint<T>& xs) {
         const std::size_t p = first + std::size_t(s);
         xs.w.assign(wOut + p * std::size_t(n + 1), wOut + (p + 1) * std::size_t(n + 1));
         xs.h = res[p].h;
-        return dubinsReport(res[p]);
+        DubinsSolveReport rep = dubinsReport(res[p]);
+        rep.defects = defects[p];
+        return rep;
       });
     });
     timings.unpackMs += msSince(t0);
@@ -305,12 +327,18 @@ void CudaBackend::Impl::solve(Span<const EdgeQuery> edges, Span<const DubinsCar>
     // Which edges fit.
     std::size_t count = 0, end = e;
     slot.first.clear();
+    slot.hostKnots = slot.deviceKnots = false;
     while (end < edges.size()) {
       const EdgeQuery& q = edges[end];
       const bool good = checkEdgeQuery(q, cars).empty();
       const std::size_t starts = good ? std::size_t(edgeStartCount(q, opt)) : 0;
       if (count + starts > chunkStarts) break;
       slot.first.push_back(good ? count : kNoProblem);
+      // Only an edge's last start can be the warm one (edgeStartIsWarm).
+      if (starts > 0) {
+        slot.hostKnots = slot.hostKnots || !edgeStartIsWarm(q, opt, 0);
+        slot.deviceKnots = slot.deviceKnots || edgeStartIsWarm(q, opt, int(starts) - 1);
+      }
       count += starts;
       ++end;
     }
@@ -326,18 +354,18 @@ void CudaBackend::Impl::solve(Span<const EdgeQuery> edges, Span<const DubinsCar>
       if (first == kNoProblem) return;
       const EdgeQuery& q = edges[i];
       const int starts = edgeStartCount(q, opt);
-      DubinsNlp<T> nlp;
-      DubinsPoint<T> x;
       for (int s = 0; s < starts; ++s) {
-        buildEdgeStart(q, cars[q.car], opt, s, &nlp, &x);
+        // The warm start's knots are sampled on the device from its path; the others' here.
+        EdgeStartHead<T> head;
         cuda::DubinsKernelProblem<T>& pr = prob[first + std::size_t(s)];
-        pr.start = nlp.start;
-        pr.goal = nlp.goal;
-        pr.hMin = nlp.hMin;
-        pr.h0 = x.h;
-        pr.mu0 = nlp.mu0;
-        pr.centralStart = nlp.centralStart;
-        std::copy(x.w.begin(), x.w.end(), wIn + (first + std::size_t(s)) * std::size_t(n + 1));
+        pr.warm = buildEdgeStartParts(q, cars[q.car], opt, s, frac.data(), &head, &pr.warmPath,
+                                      wIn + (first + std::size_t(s)) * std::size_t(n + 1));
+        pr.start = head.start;
+        pr.goal = head.goal;
+        pr.hMin = head.hMin;
+        pr.h0 = head.h0;
+        pr.mu0 = head.mu0;
+        pr.centralStart = head.centralStart;
       }
     });
     timings.packMs += msSince(tPack);
@@ -366,8 +394,13 @@ void CudaBackend::Impl::solve(Span<const EdgeQuery> edges, Span<const DubinsCar>
       a.slotBytes = shape.workBytes;
     }
     GTO_CUDA_CHECK(cudaEventRecord(slot.begin, slot.stream));
-    GTO_CUDA_CHECK(cudaMemcpyAsync(slot.dIn.data(), slot.hIn.data(), lay.inBytes, cudaMemcpyHostToDevice, slot.stream));
+    GTO_CUDA_CHECK(cudaMemcpyAsync(slot.dIn.data(), slot.hIn.data(), slot.hostKnots ? lay.inBytes : lay.wIn,
+                                   cudaMemcpyHostToDevice, slot.stream));
+    if (slot.deviceKnots)
+      cuda::launchDubinsWarmKnots<T>(a, fracDev, reinterpret_cast<Vector<T, 4>*>(slot.dIn.data() + lay.wIn),
+                                     slot.stream);
     cuda::launchDubinsKernel<T>(a, shape, slot.stream);
+    cuda::launchDubinsDefects<T>(a, reinterpret_cast<DubinsDefectMax*>(slot.dOut.data() + lay.defects), slot.stream);
     GTO_CUDA_CHECK(cudaMemcpyAsync(slot.hOut.data(), slot.dOut.data(), lay.outBytes, cudaMemcpyDeviceToHost, slot.stream));
     GTO_CUDA_CHECK(cudaEventRecord(slot.done, slot.stream));
     slot.busy = true;

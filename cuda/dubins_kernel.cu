@@ -57,6 +57,41 @@ __global__ void __launch_bounds__(256, 1) dubinsSolveKernel(const DubinsKernelAr
   }
 }
 
+/// Knot k of problem p's warm start, thread p (n + 1) + k (see launchDubinsWarmKnots).
+template <typename T>
+__global__ void dubinsWarmKnotsKernel(const DubinsKernelArgs<T> a, const T* frac, Vector<T, 4>* wIn) {
+  const std::size_t knots = std::size_t(a.n) + 1;
+  const std::size_t t = std::size_t(blockIdx.x) * blockDim.x + threadIdx.x;
+  const std::size_t p = t / knots;
+  if (p >= std::size_t(a.count)) return;
+  const DubinsKernelProblem<T>& pr = a.problems[p];
+  if (!pr.warm) return;
+  const int k = int(t - p * knots);
+  const DubinsWarmSampler<T> sampler(pr.warmPath);
+  wIn[t] = dubinsWarmStartKnot(sampler, k, a.n, frac[k], pr.start, pr.goal);
+}
+
+/// Problem p's defects on warp p: lane l takes intervals l, l + 32, ...; the maxima meet by
+/// shuffles (a maximum is the same in any order).
+template <typename T>
+__global__ void dubinsDefectsKernel(const DubinsKernelArgs<T> a, DubinsDefectMax* defects) {
+  const std::size_t p = (std::size_t(blockIdx.x) * blockDim.x + threadIdx.x) / 32;
+  const int lane = int(threadIdx.x % 32);
+  if (p >= std::size_t(a.count)) return;  // whole warps: blockDim.x is a multiple of 32
+  const int n = a.n;
+  DubinsDefectMax d = dubinsLaneDefects(a.wOut + p * (std::size_t(n) + 1), n, a.results[p].h, a.scale, lane, 32);
+  for (int o = 16; o > 0; o /= 2) {
+    DubinsDefectMax other;
+    other.position = __shfl_xor_sync(0xffffffffu, d.position, o);
+    other.heading = __shfl_xor_sync(0xffffffffu, d.heading, o);
+    d = dubinsDefectMerge(d, other);
+  }
+  if (lane == 0) defects[p] = d;
+}
+
+/// Threads a block of the two small kernels.
+constexpr int kSmallKernelThreads = 128;
+
 /// The kernel a launch of T runs: float's shared-only one where the workspace is in shared
 /// memory, else the one that takes either (see dubinsSolveKernel).
 template <typename T>
@@ -129,9 +164,33 @@ void launchDubinsKernel(const DubinsKernelArgs<T>& a, const DubinsKernelShape& s
   GTO_CUDA_CHECK(cudaGetLastError());
 }
 
+template <typename T>
+void launchDubinsWarmKnots(const DubinsKernelArgs<T>& a, const T* frac, Vector<T, 4>* wIn, cudaStream_t stream) {
+  if (a.count <= 0) return;
+  const std::size_t threads = std::size_t(a.count) * (std::size_t(a.n) + 1);
+  const unsigned grid = unsigned((threads + kSmallKernelThreads - 1) / kSmallKernelThreads);
+  dubinsWarmKnotsKernel<T><<<grid, kSmallKernelThreads, 0, stream>>>(a, frac, wIn);
+  GTO_CUDA_CHECK(cudaGetLastError());
+}
+
+template <typename T>
+void launchDubinsDefects(const DubinsKernelArgs<T>& a, DubinsDefectMax* defects, cudaStream_t stream) {
+  if (a.count <= 0) return;
+  const std::size_t threads = std::size_t(a.count) * 32;
+  const unsigned grid = unsigned((threads + kSmallKernelThreads - 1) / kSmallKernelThreads);
+  dubinsDefectsKernel<T><<<grid, kSmallKernelThreads, 0, stream>>>(a, defects);
+  GTO_CUDA_CHECK(cudaGetLastError());
+}
+
 template DubinsKernelShape dubinsKernelShape<double>(int, int, int, bool);
 template DubinsKernelShape dubinsKernelShape<float>(int, int, int, bool);
 template void launchDubinsKernel<double>(const DubinsKernelArgs<double>&, const DubinsKernelShape&, cudaStream_t);
 template void launchDubinsKernel<float>(const DubinsKernelArgs<float>&, const DubinsKernelShape&, cudaStream_t);
+template void launchDubinsWarmKnots<double>(const DubinsKernelArgs<double>&, const double*, Vector<double, 4>*,
+                                            cudaStream_t);
+template void launchDubinsWarmKnots<float>(const DubinsKernelArgs<float>&, const float*, Vector<float, 4>*,
+                                           cudaStream_t);
+template void launchDubinsDefects<double>(const DubinsKernelArgs<double>&, DubinsDefectMax*, cudaStream_t);
+template void launchDubinsDefects<float>(const DubinsKernelArgs<float>&, DubinsDefectMax*, cudaStream_t);
 
 }  // namespace gto::cuda

@@ -8,6 +8,7 @@
 #include <cstddef>
 
 #include "gto/colloc/dubins_block_solver.h"
+#include "gto/colloc/dubins_edge_parts.h"
 
 namespace gto::cuda {
 
@@ -20,6 +21,8 @@ struct DubinsKernelProblem {
   T h0;                ///< initial interval length
   T mu0;               ///< initial barrier parameter
   bool centralStart;   ///< bound multipliers start at mu0 / slack
+  bool warm;           ///< knots sampled on the device from warmPath (else the host's, in wIn)
+  DubinsWarmPath<T> warmPath;  ///< the analytic warm start, where warm
 };
 
 /// Arguments of one launch; device pointers.
@@ -53,6 +56,17 @@ struct DubinsKernelShape {
 /// globalWork: the workspace in global memory even where it fits in shared memory.
 template <typename T>
 DubinsKernelShape dubinsKernelShape(int n, int filterCap, int threads = 0, bool globalWork = false);
+
+/// Samples the knots of a.count problems' warm starts into wIn (a.wIn, writable) from their
+/// warm paths, a thread a knot; frac: the n + 1 knot fractions (edgeKnotFractions). Problems
+/// that are not warm keep the host's knots.
+template <typename T>
+void launchDubinsWarmKnots(const DubinsKernelArgs<T>& a, const T* frac, Vector<T, 4>* wIn, cudaStream_t stream);
+
+/// The a.count solutions' defects in double from a.wOut and a.results' h (a warp a problem),
+/// into defects: what the host's unpacking would otherwise recompute.
+template <typename T>
+void launchDubinsDefects(const DubinsKernelArgs<T>& a, DubinsDefectMax* defects, cudaStream_t stream);
 
 /// Launches the kernel for a.count problems on stream with shape (the kernel's shared-memory
 /// limit set to the shape's; grid chosen here:

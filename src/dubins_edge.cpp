@@ -6,6 +6,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "gto/colloc/initial_guess.h"
 #include "gto/models/dubins_path.h"
@@ -149,36 +150,9 @@ Normalized normalize(const EdgeQuery& q, const DubinsCar& car) {
   return n;
 }
 
-/// Knots of the analytic Dubins path, sampled at equal arclength.
-template <typename T>
-void dubinsWarmStart(const Normalized& p, int n, const std::vector<T>& frac, Vector<T, 4>* w, T* h) {
-  const Vector<T, 3> a(T(0), T(0), T(p.th0));
-  const Vector<T, 3> b(T(p.gx), T(p.gy), T(p.thg));
-  const DubinsPath<T> path = dubinsShortestPath(a, b, T(1));
-  const T len = std::max(path.length(), T(1e-3));
-  const DubinsPathSampler<T> sampler(path, a);
-  T acc = T(0);
-  for (int i = 0; i <= n; ++i) {
-    const T s = len * frac[i];
-    const Vector<T, 3> q = sampler.at(s);
-    // Segment containing s decides the turn rate at the knot.
-    int seg = 2;
-    acc = T(0);
-    for (int k = 0; k < 3; ++k) {
-      acc += path.seg[k];
-      if (s < acc) {
-        seg = k;
-        break;
-      }
-    }
-    w[i] = Vector<T, 4>(q[0], q[1], q[2], T(dubinsTurn(path.word, seg)));
-  }
-  *h = len / T(n);
-}
-
 /// A user's trajectory resampled at n + 1 equal times, in normalized units.
 template <typename T>
-void userGuess(const Trajectory& g, const Normalized& p, int n, const std::vector<T>& frac, Vector<T, 4>* w, T* h) {
+void userGuess(const Trajectory& g, const Normalized& p, int n, const T* frac, Vector<T, 4>* w, T* h) {
   const double tf = g.times.back() - g.times.front();
   for (int i = 0; i <= n; ++i) {
     const double t = g.times.front() + tf * double(frac[i]);
@@ -209,22 +183,9 @@ int edgeStartCount(const EdgeQuery& q, const SolveOptions& opt) {
 }
 
 template <typename T>
-void buildEdgeStart(const EdgeQuery& q, const DubinsCar& car, const SolveOptions& opt, int s, DubinsNlp<T>* nlpOut,
-                    DubinsPoint<T>* xOut) {
-  const Normalized p = normalize(q, car);
+std::vector<T> edgeKnotFractions(const SolveOptions& opt) {
   const int n = opt.intervals;
-  DubinsNlp<T>& nlp = *nlpOut;
-  DubinsPoint<T>& x = *xOut;
-  nlp.n = n;
-  nlp.cost = opt.cost;
-  nlp.start = Vector<T, 3>(T(0), T(0), T(p.th0));
-  // t_f >= distance (the path is at least as long as the chord); half of it as the bound
-  // never binds at an optimum but keeps h away from zero.
-  const double dist = std::hypot(p.gx, p.gy);
-  nlp.hMin = T(std::max(0.5 * dist, 1e-4) / n);
-  // Mesh: interval scales (summing to n) and the knots' time fractions.
   std::vector<T> frac(n + 1);
-  nlp.scale = edgeMeshScales<T>(opt);
   if (opt.intervalFractions.empty()) {
     for (int i = 0; i <= n; ++i) frac[i] = T(i) / T(n);
   } else {
@@ -238,29 +199,84 @@ void buildEdgeStart(const EdgeQuery& q, const DubinsCar& car, const SolveOptions
     }
     frac[n] = T(1);
   }
-  x.w.resize(n + 1);
+  return frac;
+}
+
+bool edgeStartIsWarm(const EdgeQuery& q, const SolveOptions& opt, int s) {
+  return q.guess == nullptr && s >= opt.starts;
+}
+
+template <typename T>
+bool buildEdgeStartParts(const EdgeQuery& q, const DubinsCar& car, const SolveOptions& opt, int s, const T* frac,
+                         EdgeStartHead<T>* headOut, DubinsWarmPath<T>* warm, Vector<T, 4>* w) {
+  const Normalized p = normalize(q, car);
+  const int n = opt.intervals;
+  EdgeStartHead<T>& head = *headOut;
+  head.start = Vector<T, 3>(T(0), T(0), T(p.th0));
+  // t_f >= distance (the path is at least as long as the chord); half of it as the bound
+  // never binds at an optimum but keeps h away from zero.
+  const double dist = std::hypot(p.gx, p.gy);
+  head.hMin = T(std::max(0.5 * dist, 1e-4) / n);
   // Every start but the warm one begins far from the optimum: Ipopt's defaults.
-  nlp.mu0 = T(0.1);
-  nlp.centralStart = false;
-  if (q.guess != nullptr)
-    userGuess(*q.guess, p, n, frac, x.w.data(), &x.h);
-  else if (s < opt.starts)
-    guessKnots(static_cast<GuessPattern>(s), n, T(p.th0), T(p.gx), T(p.gy), T(p.thg), T(1), x.w.data(), &x.h,
-               frac.data());
-  else {
-    dubinsWarmStart(p, n, frac, x.w.data(), &x.h);
+  head.mu0 = T(0.1);
+  head.centralStart = false;
+  T endHeading;
+  const bool isWarm = edgeStartIsWarm(q, opt, s);
+  if (q.guess != nullptr) {
+    userGuess(*q.guess, p, n, frac, w, &head.h0);
+    endHeading = w[n].template ve<2>();
+  } else if (!isWarm) {
+    guessKnots(static_cast<GuessPattern>(s), n, T(p.th0), T(p.gx), T(p.gy), T(p.thg), T(1), w, &head.h0, frac);
+    endHeading = w[n].template ve<2>();
+  } else {
+    // The analytic Dubins path, sampled at equal arclength.
+    const Vector<T, 3> a(T(0), T(0), T(p.th0));
+    const Vector<T, 3> b(T(p.gx), T(p.gy), T(p.thg));
+    warm->path = dubinsShortestPath(a, b, T(1));
+    warm->th0 = T(p.th0);
+    warm->len = std::max(warm->path.length(), T(1e-3));
+    endHeading = DubinsWarmSampler<T>(*warm).knot(frac[n]).template ve<2>();
+    head.h0 = warm->len / T(n);
     // Close to the optimum (the analytic path): a small barrier parameter, multipliers on its
     // central path. 1.5x fewer iterations in float at N = 32 than from 0.1 and z = 1 (8.7 ->
     // 5.7 a start on bench_trajopt's pairs), at the same optima (docs/benchmarks.md, tenth
     // session).
-    nlp.mu0 = T(kDubinsWarmStartMu0);
-    nlp.centralStart = true;
+    head.mu0 = T(kDubinsWarmStartMu0);
+    head.centralStart = true;
   }
   // The goal heading branch is the one the guess ends on.
-  const double branch = p.thg + kTwoPi * std::round((double(x.w[n].template ve<2>()) - p.thg) / kTwoPi);
-  nlp.goal = Vector<T, 3>(T(p.gx), T(p.gy), T(branch));
-  x.w[0].template segment<0, 3>() = nlp.start;
-  x.w[n].template segment<0, 3>() = nlp.goal;
+  const double branch = p.thg + kTwoPi * std::round((double(endHeading) - p.thg) / kTwoPi);
+  head.goal = Vector<T, 3>(T(p.gx), T(p.gy), T(branch));
+  if (!isWarm) {
+    w[0].template segment<0, 3>() = head.start;
+    w[n].template segment<0, 3>() = head.goal;
+  }
+  return isWarm;
+}
+
+template <typename T>
+void buildEdgeStart(const EdgeQuery& q, const DubinsCar& car, const SolveOptions& opt, int s, DubinsNlp<T>* nlpOut,
+                    DubinsPoint<T>* xOut) {
+  const int n = opt.intervals;
+  DubinsNlp<T>& nlp = *nlpOut;
+  DubinsPoint<T>& x = *xOut;
+  nlp.n = n;
+  nlp.cost = opt.cost;
+  nlp.scale = edgeMeshScales<T>(opt);
+  const std::vector<T> frac = edgeKnotFractions<T>(opt);
+  x.w.resize(n + 1);
+  EdgeStartHead<T> head;
+  DubinsWarmPath<T> warm;
+  if (buildEdgeStartParts(q, car, opt, s, frac.data(), &head, &warm, x.w.data())) {
+    const DubinsWarmSampler<T> sampler(warm);
+    for (int k = 0; k <= n; ++k) x.w[k] = dubinsWarmStartKnot(sampler, k, n, frac[k], head.start, head.goal);
+  }
+  nlp.start = head.start;
+  nlp.goal = head.goal;
+  nlp.hMin = head.hMin;
+  nlp.mu0 = head.mu0;
+  nlp.centralStart = head.centralStart;
+  x.h = head.h0;
 }
 
 namespace {
@@ -301,7 +317,7 @@ EdgeResult solveEdgeImpl(const EdgeQuery& q, Span<const DubinsCar> cars, const S
     // Converged beats not converged; among converged, the lower objective; among the
     // rest, the first (its status is reported).
     if (!haveBest || (conv && (!bestConv || rep.objective < bestRep.objective))) {
-      best = x;
+      std::swap(best, x);  // x is rewritten whole by the next start
       bestRep = rep;
       haveBest = true;
       res.start = s;
@@ -345,23 +361,22 @@ EdgeResult solveEdgeImpl(const EdgeQuery& q, Span<const DubinsCar> cars, const S
   res.maxBoundViolation = std::max(0.0, maxViol) * car.speed / car.rho;
   // Defects recomputed in double from the returned knots, in physical units (the values of
   // dubinsInterval's; each knot's sine and cosine taken once, for both its intervals).
+  // A solver that computed them (the GPU's) gives the normalized maxima of the same loop,
+  // from which the same value follows: x -> x rho is monotone, so max(x_i) rho = max(x_i rho).
   double maxDef = 0.0;
-  double sPrev = 0.0, cPrev = 0.0;
-  gto::sincos(double(best.w[0][2]), &sPrev, &cPrev);
-  for (int j = 0; j < n; ++j) {
-    Vector<double, kDubinsLocalVars> z;
-    for (int i = 0; i < 4; ++i) {
-      z[i] = double(best.w[j][i]);
-      z[4 + i] = double(best.w[j + 1][i]);
+  if (bestRep.defects.position >= 0.0) {
+    maxDef = std::max(bestRep.defects.position * p.rho, bestRep.defects.heading);
+  } else {
+    double sPrev = 0.0, cPrev = 0.0;
+    gto::sincos(double(best.w[0][2]), &sPrev, &cPrev);
+    for (int j = 0; j < n; ++j) {
+      const Vector<double, kDubinsLocalVars> z = dubinsDoubleInterval(best.w[j], best.w[j + 1], intervalLen(j));
+      double s1, c1;
+      const Vector<double, kDubinsDefects> c = dubinsDoubleDefects(z, sPrev, cPrev, &s1, &c1);
+      sPrev = s1;
+      cPrev = c1;
+      maxDef = std::max({maxDef, std::abs(c[0]) * p.rho, std::abs(c[1]) * p.rho, std::abs(c[2])});
     }
-    z[8] = double(intervalLen(j));
-    double s1, c1, sm, cm;
-    gto::sincos(z[6], &s1, &c1);
-    gto::sincos(dubinsMidHeading(z), &sm, &cm);
-    const Vector<double, kDubinsDefects> c = dubinsDefectsFrom(z, sPrev, cPrev, s1, c1, sm, cm);
-    sPrev = s1;
-    cPrev = c1;
-    maxDef = std::max({maxDef, std::abs(c[0]) * p.rho, std::abs(c[1]) * p.rho, std::abs(c[2])});
   }
   res.maxDefect = maxDef;
   return res;
@@ -391,6 +406,12 @@ EdgeResult solveDubinsEdgeWith(const EdgeQuery& q, Span<const DubinsCar> cars, c
 
 template std::vector<double> edgeMeshScales<double>(const SolveOptions&);
 template std::vector<float> edgeMeshScales<float>(const SolveOptions&);
+template std::vector<double> edgeKnotFractions<double>(const SolveOptions&);
+template std::vector<float> edgeKnotFractions<float>(const SolveOptions&);
+template bool buildEdgeStartParts<double>(const EdgeQuery&, const DubinsCar&, const SolveOptions&, int, const double*,
+                                          EdgeStartHead<double>*, DubinsWarmPath<double>*, Vector<double, 4>*);
+template bool buildEdgeStartParts<float>(const EdgeQuery&, const DubinsCar&, const SolveOptions&, int, const float*,
+                                         EdgeStartHead<float>*, DubinsWarmPath<float>*, Vector<float, 4>*);
 template void buildEdgeStart<double>(const EdgeQuery&, const DubinsCar&, const SolveOptions&, int, DubinsNlp<double>*,
                                      DubinsPoint<double>*);
 template void buildEdgeStart<float>(const EdgeQuery&, const DubinsCar&, const SolveOptions&, int, DubinsNlp<float>*,

@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <limits>
 #include <random>
 #include <string>
@@ -17,6 +18,9 @@
 #include "colloc/optimality_check.h"
 #include "colloc/test_pairs.h"
 #include "cuda/cuda_backend.h"
+#include "cuda/dubins_kernel.h"
+#include "cuda/grow_buffer.h"
+#include "gto/colloc/dubins_edge.h"
 #include "gto/colloc/backend.h"
 
 namespace {
@@ -298,6 +302,125 @@ TEST(CudaBackend, SmallChunksPipelineAndAsyncSubmit) {
   gpu.setChunkStarts(0);
   auto future = gpu.submit(qs, kCars, opt);
   expectBitIdentical(future.get(), whole);
+}
+
+/// Copies v to a device buffer of its own.
+template <typename V>
+void upload(gto::cuda::DeviceBuffer& d, const std::vector<V>& v) {
+  d.reserve(v.size() * sizeof(V));
+  ASSERT_EQ(cudaMemcpy(d.data(), v.data(), v.size() * sizeof(V), cudaMemcpyHostToDevice), cudaSuccess);
+}
+
+/// Copies a device buffer back into v (v.size() elements).
+template <typename V>
+void download(std::vector<V>& v, const gto::cuda::DeviceBuffer& d) {
+  ASSERT_EQ(cudaMemcpy(v.data(), d.data(), v.size() * sizeof(V), cudaMemcpyDeviceToHost), cudaSuccess);
+}
+
+// The two small kernels against the host code they stand in for, bit for bit: the warm starts'
+// knots sampled on the device are buildEdgeStart's (the other starts' knots, the host's,
+// untouched), and the defect maxima computed on the device give the maxDefect of the host's
+// walk along the same knots (here the starts' own knots, which have real defects, one with a NaN).
+template <typename T>
+void warmKnotsAndDefectsOnTheDevice(int n, bool graded) {
+  auto qs = gto::test::randomPairs(300, 99u + unsigned(n), 2.0);
+  for (std::size_t i = 0; i < qs.size(); i += 3) qs[i].car = 1;
+  gto::SolveOptions opt;
+  opt.intervals = n;
+  opt.starts = 1;  // a pattern start (host knots) and the warm start (device knots) an edge
+  opt.dubinsWarmStart = true;
+  if (graded)
+    for (int j = 0; j < n; ++j) opt.intervalFractions.push_back(std::pow(1.05, j));
+  const std::vector<T> frac = gto::edgeKnotFractions<T>(opt), scale = gto::edgeMeshScales<T>(opt);
+  const std::size_t knots = std::size_t(n) + 1;
+  std::vector<gto::cuda::DubinsKernelProblem<T>> probs;
+  std::vector<gto::Vector<T, 4>> w, ref;
+  std::vector<gto::DubinsBlockResult<T>> results;
+  std::vector<std::size_t> edgeOf;
+  for (std::size_t i = 0; i < qs.size(); ++i) {
+    for (int s = 0; s < gto::edgeStartCount(qs[i], opt); ++s) {
+      gto::cuda::DubinsKernelProblem<T> pr{};
+      gto::EdgeStartHead<T> head;
+      w.resize(w.size() + knots, gto::Vector<T, 4>(T(-7), T(-7), T(-7), T(-7)));
+      pr.warm = gto::buildEdgeStartParts(qs[i], kCars[qs[i].car], opt, s, frac.data(), &head, &pr.warmPath,
+                                         w.data() + w.size() - knots);
+      pr.start = head.start;
+      pr.goal = head.goal;
+      pr.h0 = head.h0;
+      probs.push_back(pr);
+      gto::DubinsNlp<T> nlp;
+      gto::DubinsPoint<T> x;
+      gto::buildEdgeStart(qs[i], kCars[qs[i].car], opt, s, &nlp, &x);
+      ref.insert(ref.end(), x.w.begin(), x.w.end());
+      gto::DubinsBlockResult<T> r;
+      r.h = x.h;
+      results.push_back(r);
+      edgeOf.push_back(i);
+    }
+  }
+  gto::cuda::DeviceBuffer dProb, dW, dFrac, dScale, dRes, dDef;
+  upload(dProb, probs);
+  upload(dW, w);
+  upload(dFrac, frac);
+  if (!scale.empty()) upload(dScale, scale);
+  gto::cuda::DubinsKernelArgs<T> a;
+  a.n = n;
+  a.count = int(probs.size());
+  a.problems = reinterpret_cast<const gto::cuda::DubinsKernelProblem<T>*>(dProb.data());
+  a.scale = scale.empty() ? nullptr : reinterpret_cast<const T*>(dScale.data());
+  auto* dKnots = reinterpret_cast<gto::Vector<T, 4>*>(dW.data());
+  gto::cuda::launchDubinsWarmKnots<T>(a, reinterpret_cast<const T*>(dFrac.data()), dKnots, nullptr);
+  ASSERT_EQ(cudaDeviceSynchronize(), cudaSuccess);
+  std::vector<gto::Vector<T, 4>> got(w.size());
+  download(got, dW);
+  for (std::size_t k = 0; k < got.size(); ++k)
+    for (int c = 0; c < 4; ++c)
+      ASSERT_EQ(std::memcmp(&got[k][c], &ref[k][c], sizeof(T)), 0)
+          << "n " << n << " problem " << k / knots << " knot " << k % knots << ": " << got[k][c] << " vs " << ref[k][c];
+  // The defects of these knots; one knot of problem 5 not a number.
+  ref[5 * knots + knots / 2][0] = std::numeric_limits<T>::quiet_NaN();
+  upload(dW, ref);
+  upload(dRes, results);
+  dDef.reserve(probs.size() * sizeof(gto::DubinsDefectMax));
+  a.wOut = dKnots;
+  a.results = reinterpret_cast<gto::DubinsBlockResult<T>*>(dRes.data());
+  gto::cuda::launchDubinsDefects<T>(a, reinterpret_cast<gto::DubinsDefectMax*>(dDef.data()), nullptr);
+  ASSERT_EQ(cudaDeviceSynchronize(), cudaSuccess);
+  std::vector<gto::DubinsDefectMax> defects(probs.size());
+  download(defects, dDef);
+  int positive = 0;
+  for (std::size_t p = 0; p < probs.size(); ++p) {
+    const gto::EdgeQuery& q = qs[edgeOf[p]];
+    gto::SolveOptions one = opt;  // problem p as its edge's only start
+    one.starts = 0;
+    auto from = [&](bool given) {
+      return gto::solveDubinsEdgeFrom<T>(q, kCars, one, [&](int, const gto::DubinsNlp<T>&, gto::DubinsPoint<T>& x) {
+        x.w.assign(ref.begin() + std::ptrdiff_t(p * knots), ref.begin() + std::ptrdiff_t((p + 1) * knots));
+        x.h = results[p].h;
+        gto::DubinsSolveReport rep;
+        rep.status = gto::EdgeStatus::kConverged;
+        if (given) rep.defects = defects[p];
+        return rep;
+      });
+    };
+    const EdgeResult host = from(false), device = from(true);
+    ASSERT_EQ(std::memcmp(&host.maxDefect, &device.maxDefect, sizeof(double)), 0)
+        << "n " << n << " problem " << p << ": " << host.maxDefect << " vs " << device.maxDefect;
+    EXPECT_TRUE(std::isfinite(device.maxDefect));
+    positive += device.maxDefect > 0;
+  }
+  EXPECT_GT(positive, int(probs.size()) / 2) << "the guesses' defects are real";
+}
+
+TEST(CudaBackend, WarmKnotsAndDefectsOnTheDeviceAreTheHosts) {
+  GTO_REQUIRE_GPU();
+  ASSERT_EQ(cudaSetDevice(0), cudaSuccess);
+  for (int n : {8, 32, 200}) {
+    warmKnotsAndDefectsOnTheDevice<float>(n, false);
+    warmKnotsAndDefectsOnTheDevice<double>(n, false);
+  }
+  warmKnotsAndDefectsOnTheDevice<float>(37, true);
+  warmKnotsAndDefectsOnTheDevice<double>(37, true);
 }
 
 TEST(CudaBackend, MillionEdgeBatchIsChunkedAndCorrect) {

@@ -15,8 +15,9 @@ set(GTO_RESOURCE_CHECKS
   # matReduceOnePass<StaticOps> (names as cuda/matreduce.cu documents them). The runtime-
   # indexed (DynamicOps) and Eigen ones are baselines and may use local memory.
   "matreduce|cuda/matreduce.cu|StaticOps"
-  # The Dubins solver kernel, float and double.
-  "dubins_kernel|cuda/dubins_kernel.cu|dubinsSolveKernel"
+  # Every kernel of the Dubins solver: the solver, float and double, and the warm starts'
+  # knots and the solutions' defects.
+  "dubins_kernel|cuda/dubins_kernel.cu|.*"
   # The dense clearance kernel (one warp per trajectory).
   "clearance_kernel|cuda/clearance_kernel.cu|clearanceKernel"
 )

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "gto/colloc/dubins_edge_parts.h"
 #include "gto/colloc/dubins_solver.h"
 #include "gto/colloc/edge.h"
 #include "gto/span.h"
@@ -24,6 +25,14 @@ std::vector<T> edgeMeshScales(const SolveOptions& opt);
 extern template std::vector<double> edgeMeshScales<double>(const SolveOptions&);
 extern template std::vector<float> edgeMeshScales<float>(const SolveOptions&);
 
+/// The knots' time fractions of opt's mesh (n + 1 of them, 0 to 1), as the starts sample
+/// their guesses at.
+template <typename T>
+std::vector<T> edgeKnotFractions(const SolveOptions& opt);
+
+extern template std::vector<double> edgeKnotFractions<double>(const SolveOptions&);
+extern template std::vector<float> edgeKnotFractions<float>(const SolveOptions&);
+
 /// Number of starts solve functions try for q: 1 with a user guess, else K (+1 with the
 /// Dubins warm start).
 int edgeStartCount(const EdgeQuery& q, const SolveOptions& opt);
@@ -39,6 +48,37 @@ extern template void buildEdgeStart<double>(const EdgeQuery&, const DubinsCar&, 
 extern template void buildEdgeStart<float>(const EdgeQuery&, const DubinsCar&, const SolveOptions&, int,
                                            DubinsNlp<float>*, DubinsPoint<float>*);
 
+/// What a start is short of its mesh and knots: the NLP's per-start data and the initial
+/// interval length.
+template <typename T>
+struct EdgeStartHead {
+  Vector<T, 3> start;         ///< start pose (normalized)
+  Vector<T, 3> goal;          ///< goal pose, heading on the branch the guess ends on
+  T hMin = T(0);              ///< lower bound of the interval length
+  T h0 = T(0);                ///< initial interval length
+  T mu0 = T(0.1);             ///< initial barrier parameter
+  bool centralStart = false;  ///< bound multipliers start on the central path
+};
+
+/// Start s of a checked query in parts, for a caller that samples the warm start elsewhere
+/// (the CUDA backend, on the device): the head, and the n + 1 knots into w, unless start s
+/// is the analytic warm start; that one leaves w alone, puts its path into *warm and returns
+/// true (its knots are dubinsWarmStartKnot's). frac: edgeKnotFractions(opt). buildEdgeStart
+/// is this plus the sampling.
+template <typename T>
+bool buildEdgeStartParts(const EdgeQuery& q, const DubinsCar& car, const SolveOptions& opt, int s, const T* frac,
+                         EdgeStartHead<T>* head, DubinsWarmPath<T>* warm, Vector<T, 4>* w);
+
+extern template bool buildEdgeStartParts<double>(const EdgeQuery&, const DubinsCar&, const SolveOptions&, int,
+                                                 const double*, EdgeStartHead<double>*, DubinsWarmPath<double>*,
+                                                 Vector<double, 4>*);
+extern template bool buildEdgeStartParts<float>(const EdgeQuery&, const DubinsCar&, const SolveOptions&, int,
+                                                const float*, EdgeStartHead<float>*, DubinsWarmPath<float>*,
+                                                Vector<float, 4>*);
+
+/// Whether start s of a query is the analytic warm start (buildEdgeStartParts returns true).
+bool edgeStartIsWarm(const EdgeQuery& q, const SolveOptions& opt, int s);
+
 /// A solver of one start (another NLP solver, e.g. Ipopt): solves nlp from the primal
 /// point in x and leaves its final point there.
 using StartSolver = std::function<DubinsSolveReport(const DubinsNlp<double>&, DubinsPoint<double>&)>;
@@ -50,7 +90,8 @@ EdgeResult solveDubinsEdgeWith(const EdgeQuery& q, Span<const DubinsCar> cars, c
 
 /// A solver of start s (0 .. edgeStartCount - 1) of one edge in precision T that looks up
 /// where another device solved it: nlp carries only the mesh (n, cost, scale), and the
-/// final point goes into x.
+/// final point goes into x (only its knots and h are read). A report whose defects are set
+/// (not negative) gives the final knots' defects, which are then not recomputed.
 template <typename T>
 using IndexedStartSolver = std::function<DubinsSolveReport(int s, const DubinsNlp<T>&, DubinsPoint<T>&)>;
 

@@ -12,6 +12,7 @@
 
 #include "gto/colloc/block_exec.h"
 #include "gto/colloc/dubins_block_solver.h"
+#include "gto/colloc/dubins_edge_parts.h"
 #include "gto/colloc/dubins_interval.h"
 #include "gto/colloc/edge.h"
 #include "gto/linalg/core.h"
@@ -54,6 +55,9 @@ struct DubinsSolveReport {
   double dualInf = 0.0;     ///< max |grad L| at the end
   double complInf = 0.0;    ///< max |complementarity| at the end (mu = 0)
   std::string message;      ///< reason, for failures
+  /// The final knots' defects in double, where the start's solver computed them (the CUDA
+  /// backend, on the device); otherwise negative, and the edge code computes them.
+  DubinsDefectMax defects;
 };
 
 /// The message of a failure detail ("" for none).

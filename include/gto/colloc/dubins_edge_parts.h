@@ -1,0 +1,161 @@
+/// @file
+/// The two per-edge computations that the CUDA backend moves from its host to the device,
+/// written once for both: the analytic warm start's knots (sampled from its Dubins path) and
+/// the final knots' defects recomputed in double. The host (dubins_edge.cpp) and the kernels
+/// (cuda/dubins_kernel.cu, no FMA contraction) run the same operations, so the knots and the
+/// defects are the same bits on both sides. Registers only: no runtime-indexed arrays.
+#pragma once
+
+#include <cmath>
+
+#include "gto/colloc/dubins_interval.h"
+#include "gto/linalg/core.h"
+#include "gto/linalg/sincos.h"
+#include "gto/models/dubins_path.h"
+
+namespace gto {
+
+/// The analytic warm start of a normalized edge (start at the origin, rho = 1): knot k lies at
+/// arclength len * frac_k along path, with the turn rate of the segment there.
+template <typename T>
+struct DubinsWarmPath {
+  DubinsPath<T> path;  ///< the shortest path from (0, 0, th0), rho = 1
+  T th0 = T(0);        ///< start heading
+  T len = T(0);        ///< the length sampled: the path's, at least 1e-3
+};
+
+/// The knots of a warm path: the poses at the segment starts once, then a pose per knot, the
+/// operations of DubinsPathSampler (whose poses it indexes at run time, which a kernel would
+/// keep in local memory) with the segment picked by selects.
+template <typename T>
+class DubinsWarmSampler {
+ public:
+  /// Sampler of wp (the poses after its first one and two segments).
+  GTO_HD_INLINE explicit DubinsWarmSampler(const DubinsWarmPath<T>& wp) : wp_(wp) {
+    x1_ = T(0);
+    y1_ = T(0);
+    th1_ = wp.th0;
+    detail::dubinsAdvance(dubinsTurn(wp.path.word, 0), wp.path.seg[0], wp.path.rho, &x1_, &y1_, &th1_);
+    x2_ = x1_;
+    y2_ = y1_;
+    th2_ = th1_;
+    detail::dubinsAdvance(dubinsTurn(wp.path.word, 1), wp.path.seg[1], wp.path.rho, &x2_, &y2_, &th2_);
+  }
+
+  /// Knot at time fraction f: (x, y, theta) at arclength len * f, and the turn rate of the
+  /// segment containing it (the last one at and beyond the end).
+  GTO_HD_INLINE Vector<T, 4> knot(T f) const {
+    const DubinsPath<T>& p = wp_.path;
+    const T s = wp_.len * f;
+    // The pose: DubinsPathSampler::at(s).
+    T rest = (s < T(0) ? T(0) : s) / p.rho;
+    int m = 0;
+    if (!(rest < p.seg[0])) {
+      rest -= p.seg[0];
+      m = 1;
+      if (!(rest < p.seg[1])) {
+        rest -= p.seg[1];
+        m = 2;
+      }
+    }
+    const T seg = m == 0 ? p.seg[0] : (m == 1 ? p.seg[1] : p.seg[2]);
+    T x = m == 0 ? T(0) : (m == 1 ? x1_ : x2_);
+    T y = m == 0 ? T(0) : (m == 1 ? y1_ : y2_);
+    T th = m == 0 ? wp_.th0 : (m == 1 ? th1_ : th2_);
+    detail::dubinsAdvance(dubinsTurn(p.word, m), rest < seg ? rest : seg, p.rho, &x, &y, &th);
+    // The turn rate: the segment where the running sum of lengths first exceeds s (a test of
+    // its own, kept as the warm start always made it; it may pick the neighbour of m at a
+    // segment's end).
+    int turnSeg = 2;
+    T acc = T(0);
+    GTO_UNROLL
+    for (int k = 0; k < 3; ++k) {
+      acc += p.seg[k];
+      if (turnSeg == 2 && k < 2 && s < acc) turnSeg = k;
+    }
+    return Vector<T, 4>(x, y, th, T(dubinsTurn(p.word, turnSeg)));
+  }
+
+ private:
+  DubinsWarmPath<T> wp_;
+  T x1_, y1_, th1_, x2_, y2_, th2_;  // poses at the starts of segments 1 and 2
+};
+
+/// Knot k (0..n) of a warm start from its sampler: the sample at time fraction frac_k, with
+/// the end poses replaced by the NLP's start and goal (the goal's heading on its branch).
+template <typename T>
+GTO_HD_INLINE Vector<T, 4> dubinsWarmStartKnot(const DubinsWarmSampler<T>& sampler, int k, int n, T frac_k,
+                                               const Vector<T, 3>& start, const Vector<T, 3>& goal) {
+  Vector<T, 4> w = sampler.knot(frac_k);
+  if (k == 0) w.template segment<0, 3>() = start;
+  if (k == n) w.template segment<0, 3>() = goal;
+  return w;
+}
+
+/// The largest |defect| of a solution's intervals, recomputed in double and normalized:
+/// position (x and y, in units of rho) and heading. Negative: not computed.
+struct DubinsDefectMax {
+  double position = -1.0;  ///< max |c_x|, |c_y| over the intervals (normalized)
+  double heading = -1.0;   ///< max |c_theta| over the intervals
+};
+
+/// The larger of m and v, NaN never taken: std::max's rule with m first, the order in which
+/// the host's loop meets them (order-free over any set that holds no NaN).
+GTO_HD_INLINE double dubinsDefectMaxOf(double m, double v) { return m < v ? v : m; }
+
+/// Interval j's local variables in double from final knots a, b in T and its length hj in T.
+template <typename T>
+GTO_HD_INLINE Vector<double, kDubinsLocalVars> dubinsDoubleInterval(const Vector<T, 4>& a, const Vector<T, 4>& b,
+                                                                     T hj) {
+  Vector<double, kDubinsLocalVars> z;
+  GTO_UNROLL
+  for (int i = 0; i < 4; ++i) {
+    z[i] = double(a[i]);
+    z[4 + i] = double(b[i]);
+  }
+  z[8] = double(hj);
+  return z;
+}
+
+/// Interval z's defects in double from the sine and cosine of its first knot's heading (s0,
+/// c0), which a walk along the knots takes from the interval before; returns the second
+/// knot's in s1, c1.
+GTO_HD_INLINE Vector<double, kDubinsDefects> dubinsDoubleDefects(const Vector<double, kDubinsLocalVars>& z, double s0,
+                                                                 double c0, double* s1, double* c1) {
+  double sm, cm;
+  gto::sincos(z[6], s1, c1);
+  gto::sincos(dubinsMidHeading(z), &sm, &cm);
+  return dubinsDefectsFrom(z, s0, c0, *s1, *c1, sm, cm);
+}
+
+/// Both maxima of a and b (dubinsDefectMaxOf of each).
+GTO_HD_INLINE DubinsDefectMax dubinsDefectMerge(const DubinsDefectMax& a, const DubinsDefectMax& b) {
+  DubinsDefectMax m;
+  m.position = dubinsDefectMaxOf(a.position, b.position);
+  m.heading = dubinsDefectMaxOf(a.heading, b.heading);
+  return m;
+}
+
+/// Lane `lane` of `lanes`' share of the defect maxima of a solution (knots w, interval length
+/// h, interval scales or null): intervals lane, lane + lanes, ..., from 0. The kernel's warp
+/// merges its 32 lanes' shares by shuffles; the maxima of all lanes' shares, in any order,
+/// are those of the host's walk along the knots.
+template <typename T>
+GTO_HD_INLINE DubinsDefectMax dubinsLaneDefects(const Vector<T, 4>* w, int n, T h, const T* scale, int lane,
+                                                int lanes) {
+  DubinsDefectMax d;
+  d.position = d.heading = 0.0;
+  for (int j = lane; j < n; j += lanes) {
+    const T hj = scale != nullptr ? scale[j] * h : h;
+    const Vector<double, kDubinsLocalVars> z = dubinsDoubleInterval(w[j], w[j + 1], hj);
+    double s0, c0, s1, c1;
+    gto::sincos(z[2], &s0, &c0);
+    const Vector<double, kDubinsDefects> c = dubinsDoubleDefects(z, s0, c0, &s1, &c1);
+    // fabs on either side: std::abs(double) on the host is the same function.
+    d.position = dubinsDefectMaxOf(dubinsDefectMaxOf(d.position, fabs(c[0])), fabs(c[1]));
+    d.heading = dubinsDefectMaxOf(d.heading, fabs(c[2]));
+  }
+  return d;
+}
+
+}  // namespace gto

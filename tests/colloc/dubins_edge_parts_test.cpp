@@ -1,0 +1,254 @@
+// The parts of an edge that the CUDA backend computes on the device (dubins_edge_parts.h):
+// the warm start sampled knot by knot against DubinsPathSampler and against buildEdgeStart,
+// and the defect maxima merged from lanes against the host's walk (solveDubinsEdgeFrom),
+// bit for bit, in both precisions, on uniform and graded meshes.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "colloc/test_pairs.h"
+#include "gto/colloc/dubins_edge.h"
+#include "gto/colloc/dubins_edge_parts.h"
+
+namespace {
+
+using gto::EdgeQuery;
+
+template <typename T>
+bool sameBits(T a, T b) {
+  return std::memcmp(&a, &b, sizeof(T)) == 0;
+}
+
+template <typename T>
+::testing::AssertionResult sameKnot(const gto::Vector<T, 4>& a, const gto::Vector<T, 4>& b) {
+  for (int i = 0; i < 4; ++i)
+    if (!sameBits(a[i], b[i]))
+      return ::testing::AssertionFailure() << "component " << i << ": " << a[i] << " vs " << b[i];
+  return ::testing::AssertionSuccess();
+}
+
+/// A graded mesh: intervals growing by 5% each.
+std::vector<double> gradedFractions(int n) {
+  std::vector<double> f(n);
+  for (int j = 0; j < n; ++j) f[j] = std::pow(1.05, j);
+  return f;
+}
+
+/// Queries of every kind the packing meets: plain, a user guess on every fifth (solved first),
+/// the second car on every third.
+struct Batch {
+  std::vector<EdgeQuery> qs;
+  std::vector<gto::Trajectory> guesses;
+  std::vector<gto::DubinsCar> cars{{1.5, 2.0}, {1.0, 0.7}};
+};
+
+Batch makeBatch(int count, unsigned seed) {
+  Batch b;
+  b.qs = gto::test::randomPairs(count, seed, 2.0);
+  b.guesses.resize(b.qs.size());
+  for (std::size_t i = 0; i < b.qs.size(); i += 3) b.qs[i].car = 1;
+  std::mt19937 rng(seed + 1);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  for (std::size_t i = 0; i < b.qs.size(); i += 5) {
+    gto::Trajectory& g = b.guesses[i];
+    const int knots = 6;
+    for (int k = 0; k < knots; ++k) {
+      const double f = double(k) / (knots - 1);
+      g.times.push_back(f * 12.0);
+      g.states.push_back({b.qs[i].start[0] + f * (b.qs[i].goal[0] - b.qs[i].start[0]) + U(rng),
+                          b.qs[i].start[1] + f * (b.qs[i].goal[1] - b.qs[i].start[1]) + U(rng),
+                          b.qs[i].start[2] + f * 0.5});
+      g.controls.push_back(0.3 * U(rng));
+    }
+    b.qs[i].guess = &b.guesses[i];
+  }
+  return b;
+}
+
+// The sampler's poses are DubinsPathSampler's, and its turn rates follow the segment lengths.
+template <typename T>
+void warmSamplerCase() {
+  const auto qs = gto::test::randomPairs(300, 20261223u, 1.0);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  int checked = 0;
+  for (const EdgeQuery& q : qs) {
+    const gto::Vector<T, 3> a(T(0), T(0), T(q.start[2]));
+    const gto::Vector<T, 3> b(T(q.goal[0] - q.start[0]), T(q.goal[1] - q.start[1]), T(q.goal[2]));
+    gto::DubinsWarmPath<T> wp;
+    wp.path = gto::dubinsShortestPath(a, b, T(1));
+    ASSERT_TRUE(wp.path.valid);
+    wp.th0 = a[2];
+    wp.len = std::max(wp.path.length(), T(1e-3));
+    const gto::DubinsWarmSampler<T> sampler(wp);
+    const gto::DubinsPathSampler<T> ref(wp.path, a);
+    // Fractions at random, at the segment ends and at the ends of the path.
+    std::vector<T> fs{T(0), T(1), wp.path.seg[0] / wp.len, (wp.path.seg[0] + wp.path.seg[1]) / wp.len};
+    for (int i = 0; i < 20; ++i) fs.push_back(T(U(rng)));
+    for (T f : fs) {
+      const gto::Vector<T, 4> k = sampler.knot(f);
+      const T s = wp.len * f;
+      const gto::Vector<T, 3> p = ref.at(s);
+      for (int i = 0; i < 3; ++i) ASSERT_TRUE(sameBits(k[i], p[i])) << "f = " << f << " component " << i;
+      int seg = 2;
+      if (s < wp.path.seg[0])
+        seg = 0;
+      else if (s < wp.path.seg[0] + wp.path.seg[1])
+        seg = 1;
+      EXPECT_EQ(k[3], T(gto::dubinsTurn(wp.path.word, seg))) << "f = " << f;
+      ++checked;
+    }
+  }
+  EXPECT_EQ(checked, 300 * 24);
+}
+
+TEST(DubinsEdgeParts, WarmSamplerIsThePathSamplerInRegisters) {
+  warmSamplerCase<double>();
+  warmSamplerCase<float>();
+}
+
+// buildEdgeStartParts plus a knot at a time (the kernel's way) is buildEdgeStart, for every
+// kind of start; and the warm start's last sample lies on the goal (the path is the right one).
+template <typename T>
+void partsCase(bool graded) {
+  const Batch b = makeBatch(90, 777u);
+  for (int n : {8, 32, 37}) {
+    gto::SolveOptions opt;
+    opt.intervals = n;
+    opt.starts = 2;
+    opt.dubinsWarmStart = true;
+    if (graded) opt.intervalFractions = gradedFractions(n);
+    const std::vector<T> frac = gto::edgeKnotFractions<T>(opt);
+    ASSERT_EQ(frac.size(), std::size_t(n + 1));
+    EXPECT_EQ(frac.front(), T(0));
+    EXPECT_EQ(frac.back(), T(1));
+    int warm = 0;
+    for (const EdgeQuery& q : b.qs) {
+      ASSERT_TRUE(gto::checkEdgeQuery(q, b.cars).empty());
+      const gto::DubinsCar& car = b.cars[q.car];
+      for (int s = 0; s < gto::edgeStartCount(q, opt); ++s) {
+        gto::DubinsNlp<T> nlp;
+        gto::DubinsPoint<T> x;
+        gto::buildEdgeStart(q, car, opt, s, &nlp, &x);
+        gto::EdgeStartHead<T> head;
+        gto::DubinsWarmPath<T> wp;
+        std::vector<gto::Vector<T, 4>> w(n + 1, gto::Vector<T, 4>(T(-7), T(-7), T(-7), T(-7)));
+        const bool isWarm = gto::buildEdgeStartParts(q, car, opt, s, frac.data(), &head, &wp, w.data());
+        EXPECT_EQ(isWarm, gto::edgeStartIsWarm(q, opt, s));
+        EXPECT_EQ(isWarm, q.guess == nullptr && s == opt.starts);
+        if (isWarm) {
+          ++warm;
+          for (const auto& k : w) EXPECT_EQ(k[0], T(-7)) << "the warm start's knots are not the host's to write";
+          const gto::DubinsWarmSampler<T> sampler(wp);
+          for (int k = 0; k <= n; ++k) w[k] = gto::dubinsWarmStartKnot(sampler, k, n, frac[k], head.start, head.goal);
+          // The path's end is the goal, to the path's own accuracy.
+          const gto::Vector<T, 4> end = sampler.knot(T(1));
+          const double tol = std::is_same<T, float>::value ? 2e-4 : 1e-9;
+          const double scale = 1.0 + std::hypot(double(head.goal[0]), double(head.goal[1]));
+          EXPECT_NEAR(double(end[0]), double(head.goal[0]), tol * scale);
+          EXPECT_NEAR(double(end[1]), double(head.goal[1]), tol * scale);
+          EXPECT_NEAR(double(end[2]), double(head.goal[2]), tol * scale);
+        }
+        for (int k = 0; k <= n; ++k) ASSERT_TRUE(sameKnot(w[k], x.w[k])) << "n " << n << " start " << s << " knot " << k;
+        for (int i = 0; i < 3; ++i) {
+          EXPECT_TRUE(sameBits(head.start[i], nlp.start[i]));
+          EXPECT_TRUE(sameBits(head.goal[i], nlp.goal[i]));
+        }
+        EXPECT_TRUE(sameBits(head.hMin, nlp.hMin));
+        EXPECT_TRUE(sameBits(head.h0, x.h));
+        EXPECT_TRUE(sameBits(head.mu0, nlp.mu0));
+        EXPECT_EQ(head.centralStart, nlp.centralStart);
+        EXPECT_EQ(head.centralStart, isWarm);
+      }
+    }
+    EXPECT_EQ(warm, int(b.qs.size()) - int((b.qs.size() + 4) / 5)) << "every edge without a guess has a warm start";
+  }
+}
+
+TEST(DubinsEdgeParts, PartsAndDeviceSamplingAreBuildEdgeStart) {
+  for (bool graded : {false, true}) {
+    partsCase<double>(graded);
+    partsCase<float>(graded);
+  }
+}
+
+// The CPU twin of the defects kernel: 32 lanes' shares merged by the kernel's xor tree.
+template <typename T>
+gto::DubinsDefectMax warpDefects(const std::vector<gto::Vector<T, 4>>& w, int n, T h, const T* scale) {
+  gto::DubinsDefectMax lane[32];
+  for (int l = 0; l < 32; ++l) lane[l] = gto::dubinsLaneDefects(w.data(), n, h, scale, l, 32);
+  for (int o = 16; o > 0; o /= 2) {
+    gto::DubinsDefectMax next[32];
+    for (int l = 0; l < 32; ++l) next[l] = gto::dubinsDefectMerge(lane[l], lane[l ^ o]);
+    for (int l = 0; l < 32; ++l) lane[l] = next[l];
+  }
+  for (int l = 1; l < 32; ++l) {
+    EXPECT_TRUE(sameBits(lane[l].position, lane[0].position));
+    EXPECT_TRUE(sameBits(lane[l].heading, lane[0].heading));
+  }
+  return lane[0];
+}
+
+// Defects given by the start's solver (the device's, through the twin) give the maxDefect the
+// host computes from the same knots, bit for bit: at solved points, at the warm start itself,
+// and with a NaN knot (ignored on both sides).
+template <typename T>
+void defectsCase(bool graded) {
+  const Batch b = makeBatch(40, 4242u);
+  for (int n : {8, 31, 32, 33, 70, 200}) {
+    gto::SolveOptions opt;
+    opt.intervals = n;
+    opt.starts = 1;
+    opt.dubinsWarmStart = true;
+    opt.precision = std::is_same<T, float>::value ? gto::Precision::kFloat : gto::Precision::kDouble;
+    if (graded) opt.intervalFractions = gradedFractions(n);
+    const std::vector<T> scale = gto::edgeMeshScales<T>(opt);
+    gto::DubinsIpSolver<T> solver(opt);
+    for (std::size_t i = 0; i < b.qs.size(); ++i) {
+      const EdgeQuery& q = b.qs[i];
+      const int starts = gto::edgeStartCount(q, opt);
+      std::vector<gto::DubinsPoint<T>> points(starts);
+      std::vector<gto::DubinsSolveReport> reps(starts);
+      for (int s = 0; s < starts; ++s) {
+        gto::DubinsNlp<T> nlp;
+        gto::buildEdgeStart(q, b.cars[q.car], opt, s, &nlp, &points[s]);
+        if (s == 0 && i % 4 == 1) {
+          reps[s].status = gto::EdgeStatus::kMaxIterations;  // the guess itself, unsolved
+        } else {
+          reps[s] = solver.solve(nlp, points[s]);
+        }
+        if (i % 7 == 3) points[s].w[n / 2][1] = std::numeric_limits<T>::quiet_NaN();
+      }
+      auto from = [&](bool given) {
+        return gto::solveDubinsEdgeFrom<T>(q, b.cars, opt, [&](int s, const gto::DubinsNlp<T>&, gto::DubinsPoint<T>& x) {
+          x = points[s];
+          gto::DubinsSolveReport rep = reps[s];
+          if (given) rep.defects = warpDefects(points[s].w, n, points[s].h, scale.empty() ? nullptr : scale.data());
+          return rep;
+        });
+      };
+      const gto::EdgeResult host = from(false), device = from(true);
+      ASSERT_EQ(host.start, device.start);
+      ASSERT_TRUE(sameBits(host.maxDefect, device.maxDefect))
+          << "n " << n << " edge " << i << ": " << host.maxDefect << " vs " << device.maxDefect;
+      EXPECT_TRUE(std::isfinite(host.maxDefect));
+      if (i % 4 == 1 && host.start == 0) {
+        EXPECT_GT(host.maxDefect, 0.0) << "an unsolved guess has defects";
+      }
+    }
+  }
+}
+
+TEST(DubinsEdgeParts, DefectsMergedFromLanesAreTheHostsWalk) {
+  for (bool graded : {false, true}) {
+    defectsCase<double>(graded);
+    defectsCase<float>(graded);
+  }
+}
+
+}  // namespace
