@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cstdlib>
 #include <mutex>
 #include <random>
 #include <stdexcept>
@@ -81,6 +82,49 @@ TEST(ParallelFor, NestedAndConcurrentCallers) {
     });
   for (std::thread& t : callers) t.join();
   for (int c = 0; c < 6; ++c) EXPECT_EQ(sums[c], 50L * (299L * 300 / 2 + 300L * c)) << c;
+}
+
+// The spin time before the pool's threads sleep: GTO_POOL_SPIN_US, 1 ms by default; and a
+// pool that sleeps at once, or spins for long, still runs every job (calls far apart, so that
+// the threads have gone to sleep between them, and back to back).
+TEST(ParallelFor, SpinTimeFromTheEnvironment) {
+  const char* old = std::getenv("GTO_POOL_SPIN_US");
+  const std::string saved = old != nullptr ? old : "";
+  ::unsetenv("GTO_POOL_SPIN_US");
+  EXPECT_EQ(detail::poolSpinTime().count(), 1000);
+  ::setenv("GTO_POOL_SPIN_US", "250", 1);
+  EXPECT_EQ(detail::poolSpinTime().count(), 250);
+  ::setenv("GTO_POOL_SPIN_US", "0", 1);
+  EXPECT_EQ(detail::poolSpinTime().count(), 0);
+  ::setenv("GTO_POOL_SPIN_US", "fast", 1);
+  EXPECT_EQ(detail::poolSpinTime().count(), 0);
+  ::setenv("GTO_POOL_SPIN_US", "-5", 1);
+  EXPECT_EQ(detail::poolSpinTime().count(), 0);
+  if (old != nullptr)
+    ::setenv("GTO_POOL_SPIN_US", saved.c_str(), 1);
+  else
+    ::unsetenv("GTO_POOL_SPIN_US");
+  for (int rep = 0; rep < 40; ++rep) {
+    std::atomic<long> s{0};
+    parallelFor(0, 1000, 8, [&](std::size_t i) { s.fetch_add(long(i)); });
+    EXPECT_EQ(s.load(), 999L * 1000 / 2);
+    if (rep % 8 == 0) std::this_thread::sleep_for(std::chrono::milliseconds(3));  // past the spin
+  }
+}
+
+// spinUntil: true as soon as the condition holds, false after its time when it never does.
+TEST(ParallelFor, SpinUntilStopsOnTheConditionOrTheTime) {
+  std::atomic<bool> flag{false};
+  std::thread setter([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    flag = true;
+  });
+  EXPECT_TRUE(detail::spinUntil([&] { return flag.load(); }, std::chrono::microseconds(5000000)));
+  setter.join();
+  const auto t0 = std::chrono::steady_clock::now();
+  EXPECT_FALSE(detail::spinUntil([] { return false; }, std::chrono::microseconds(3000)));
+  EXPECT_GE(std::chrono::steady_clock::now() - t0, std::chrono::microseconds(3000));
+  EXPECT_FALSE(detail::spinUntil([] { return false; }, std::chrono::microseconds(0)));
 }
 
 }  // namespace

@@ -2,22 +2,68 @@
 /// parallelFor: the one fork-join loop of the host code (the CUDA backend's packing and
 /// unpacking, the planners' neighbour searches), on a pool of threads that outlives the
 /// calls: a planner round or a GPU batch of a few hundred edges is over in a millisecond,
-/// and starting and joining 15 threads each time took a good part of that.
+/// and starting and joining 15 threads each time took a good part of that. Waking a thread
+/// that sleeps costs some tens of microseconds too, so the threads spin a while after each
+/// job before they sleep (OpenMP's wait policy): the CUDA backend's packing and unpacking
+/// are two fork-joins per chunk, a fraction of a millisecond apart.
 #pragma once
 
 #include <algorithm>
+#include <atomic>
+#include <chrono>
 #include <condition_variable>
 #include <cstddef>
 #include <cstdint>
+#include <cstdlib>
 #include <exception>
 #include <functional>
 #include <mutex>
 #include <thread>
 #include <vector>
 
+#if defined(__x86_64__) || defined(__i386__)
+#include <immintrin.h>
+#endif
+
 namespace gto {
 
 namespace detail {
+
+/// A spin-wait step: tells the core that this is a wait loop (x86: pause).
+inline void spinPause() {
+#if defined(__x86_64__) || defined(__i386__)
+  _mm_pause();
+#else
+  std::this_thread::yield();
+#endif
+}
+
+/// Spins until done() or for at most `limit`, yielding the core every few hundred steps (a
+/// machine with more busy threads than cores still runs the thread being waited for).
+/// Returns done().
+template <typename Done>
+bool spinUntil(const Done& done, std::chrono::microseconds limit) {
+  if (limit.count() <= 0) return done();
+  const auto until = std::chrono::steady_clock::now() + limit;
+  for (unsigned i = 1;; ++i) {
+    if (done()) return true;
+    spinPause();
+    if (i % 256 == 0) {
+      if (std::chrono::steady_clock::now() >= until) return done();
+      std::this_thread::yield();
+    }
+  }
+}
+
+/// How long the pool's threads, and a caller waiting for them, spin before they sleep:
+/// GTO_POOL_SPIN_US microseconds if set (0: sleep at once), else 1 ms.
+inline std::chrono::microseconds poolSpinTime() {
+  const char* env = std::getenv("GTO_POOL_SPIN_US");
+  if (env == nullptr || *env == '\0') return std::chrono::microseconds(1000);
+  char* end = nullptr;
+  const long v = std::strtol(env, &end, 10);
+  return std::chrono::microseconds(end != env && v > 0 ? v : 0);
+}
 
 /// hardware_concurrency() - 1 threads, started on first use, that run one fork-join job at a
 /// time; the calling thread takes part as worker 0.
@@ -35,7 +81,8 @@ class ForkJoinPool {
   /// Runs job(w) for every w in [0, workers): w = 0 on the caller, the others on the pool,
   /// and returns when all are done. False, having run nothing, if workers - 1 exceeds the
   /// pool or the pool is busy (another thread's job, or a job calling parallelFor from
-  /// inside): the caller then starts threads of its own. job must not throw.
+  /// inside): the caller then starts threads of its own. job must not throw. The caller
+  /// spins for the pool's threads to finish before it sleeps, as they spin for work.
   bool run(std::size_t workers, const std::function<void(std::size_t)>& job) {
     if (workers - 1 > threads_.size()) return false;
     std::unique_lock<std::mutex> turn(busy_, std::try_to_lock);
@@ -48,7 +95,7 @@ class ForkJoinPool {
       finished_ = 1;  // worker 0, counted when the caller is done below
       ++generation_;
     }
-    wake_.notify_all();
+    wake_.notify_all();  // a system call only where a thread sleeps
     job(0);
     std::unique_lock<std::mutex> lock(m_);
     // Unclaimed workers are run here rather than waited for (a pool thread may be slow to
@@ -59,6 +106,11 @@ class ForkJoinPool {
       job(w);
       lock.lock();
       ++finished_;
+    }
+    if (finished_ != workers_) {
+      lock.unlock();
+      spinUntil([&] { return finished_.load(std::memory_order_acquire) == workers; }, spin_);
+      lock.lock();
     }
     done_.wait(lock, [&] { return finished_ == workers_; });
     job_ = nullptr;
@@ -78,7 +130,7 @@ class ForkJoinPool {
   }
 
  private:
-  ForkJoinPool() {
+  ForkJoinPool() : spin_(poolSpinTime()) {
     const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
     threads_.reserve(hw - 1);
     for (unsigned i = 1; i < hw; ++i) threads_.emplace_back([this] { loop(); });
@@ -88,6 +140,14 @@ class ForkJoinPool {
     std::uint64_t seen = 0;
     std::unique_lock<std::mutex> lock(m_);
     for (;;) {
+      if (!stop_ && generation_ == seen) {
+        // Spin for the next job first; the wait below then finds it, or sleeps.
+        lock.unlock();
+        spinUntil([&] { return stop_.load(std::memory_order_acquire) ||
+                               generation_.load(std::memory_order_acquire) != seen; },
+                  spin_);
+        lock.lock();
+      }
       wake_.wait(lock, [&] { return stop_ || generation_ != seen; });
       if (stop_) return;
       seen = generation_;
@@ -102,13 +162,16 @@ class ForkJoinPool {
     }
   }
 
+  const std::chrono::microseconds spin_;  // see poolSpinTime
   std::mutex busy_;  // held by the caller of the job in flight
-  std::mutex m_;     // guards everything below
+  std::mutex m_;     // guards everything below; the atomics are written under it too, and
+                     // read without it only to spin (the waits re-check them under it)
   std::condition_variable wake_, done_;
   const std::function<void(std::size_t)>* job_ = nullptr;
-  std::size_t workers_ = 0, next_ = 0, finished_ = 0;
-  std::uint64_t generation_ = 0;
-  bool stop_ = false;
+  std::size_t workers_ = 0, next_ = 0;
+  std::atomic<std::size_t> finished_{0};
+  std::atomic<std::uint64_t> generation_{0};
+  std::atomic<bool> stop_{false};
   std::vector<std::thread> threads_;
 };
 
