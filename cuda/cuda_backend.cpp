@@ -2,10 +2,9 @@
 // same starts the CPU backends build), ships it, runs one block per start and turns the
 // results into EdgeResults with the CPU backends' own selection code (solveDubinsEdgeFrom).
 // kSlots pipeline slots with their own stream and buffers: the host packs the next chunks
-// and unpacks the finished ones while the GPU solves those in flight. A batch that would fit
-// in one chunk is still cut into kSlots, so that even a planner's round of a few hundred
-// edges has the GPU start after a quarter of the packing and leaves a quarter of the
-// unpacking after the last kernel; a large batch goes in chunks of about a wave.
+// and unpacks the finished ones while the GPU solves those in flight. A batch goes in chunks
+// of about a wave; one that fits in a chunk is one chunk (its packing, a fraction of the
+// solve since the warm start is sampled on the device, no longer pays for cutting it up).
 #include "cuda/cuda_backend.h"
 
 #include <cuda_runtime_api.h>
@@ -51,21 +50,23 @@ struct Slot {
 constexpr std::size_t kNoProblem = std::numeric_limits<std::size_t>::max();
 /// Pipeline slots (streams with their own buffers).
 constexpr int kSlots = 4;
-/// Starts a chunk takes at least when a batch is cut into kSlots (a chunk costs five driver
-/// calls and two fork-joins, some tens of microseconds).
-constexpr std::size_t kMinChunkStarts = 64;
 /// Edges a chunk takes at most by default (all their starts), unless one wave of resident
 /// blocks is more. On an H100 (warm start alone, 10^5 edges at N = 32 in float) chunks of one
 /// wave (1,056) ran 1.16x to 1.4x faster end to end than quarters of the batch: the slots then
 /// finish in order, and the host unpacks and packs while the GPU has the next chunks queued.
 /// Half a wave lost it again to the fork-joins of packing, and so did 1,024 starts at eight
 /// starts an edge (128 edges: four packing threads; 0.72x). docs/benchmarks.md, tenth session.
+/// A batch of fewer edges is one chunk: on an H100 (twelfth session) 1,000 edges in one chunk
+/// returned in 1.33 ms (p50; p99 1.53) against 1.54 (1.68-1.73) in four, once the packing took
+/// 0.14 ms of it.
 constexpr std::size_t kChunkEdgesTarget = 1024;
 /// Buffer bytes (host and device, in and out) a chunk takes at most by default.
 constexpr std::size_t kMaxChunkBytes = std::size_t(128) << 20;
 /// Edges a packing or unpacking thread takes at least (an edge is one to two microseconds,
 /// waking a thread of the pool a few).
 constexpr std::size_t kMinEdgesPerThread = 32;
+/// Edges a thread checks at least (a check is some tens of nanoseconds).
+constexpr std::size_t kMinChecksPerThread = 2048;
 
 double msSince(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
@@ -109,6 +110,7 @@ struct CudaBackend::Impl {
   DeviceBuffer dScale, dFrac;
   std::vector<unsigned char> scaleCache, fracCache;  // what dScale and dFrac hold
   CudaSolveTimings timings;
+  std::vector<int> startsOf;  // the batch's starts an edge, 0 for a bad one (reused)
   /// The last launch shape and what it was for: a shape takes five driver calls, and a
   /// planner's calls all have the same one.
   struct ShapeKey {
@@ -212,6 +214,7 @@ CudaKernelInfo CudaBackend::kernelInfo(const SolveOptions& opt) {
 
 std::vector<EdgeResult> CudaBackend::solve(Span<const EdgeQuery> edges, Span<const DubinsCar> cars,
                                            const SolveOptions& opt) {
+  const auto t0 = std::chrono::steady_clock::now();
   validateBatch(cars, opt);
   std::vector<EdgeResult> out(edges.size());
   if (edges.empty()) return out;
@@ -221,6 +224,7 @@ std::vector<EdgeResult> CudaBackend::solve(Span<const EdgeQuery> edges, Span<con
     impl_->solve<float>(edges, cars, opt, chunkStarts_, blockThreads_, globalWorkspace_, out.data());
   else
     impl_->solve<double>(edges, cars, opt, chunkStarts_, blockThreads_, globalWorkspace_, out.data());
+  impl_->timings.totalMs = msSince(t0);
   return out;
 }
 
@@ -260,23 +264,26 @@ void CudaBackend::Impl::solve(Span<const EdgeQuery> edges, Span<const DubinsCar>
   const int n = opt.intervals;
   const DubinsBlockOptions<T> bopt = dubinsBlockOptions<T>(opt);
   const cuda::DubinsKernelShape shape = shapeFor<T>(n, bopt.filterCap, blockThreads, globalWork);
-  // Chunks of whole edges, at most kMaxChunkBytes of buffers (or what was asked), a kSlots-th
-  // of the batch (but kMinChunkStarts), and the starts of kChunkEdgesTarget edges or one wave
-  // of resident blocks, whichever is more. A chunk closes before the edge that would
-  // overflow it, so it holds more than chunkStarts less one edge's starts: the margin of one
-  // edge makes kSlots chunks cover the batch, where a fifth of a few edges would wait for
-  // the first chunk's slot and add a whole solve to the latency.
+  timings = CudaSolveTimings();
+  // Each edge checked and its starts counted on every thread, once: the chunks are cut from
+  // these counts on one thread (at 10^5 edges the checks on one thread took some milliseconds).
+  const auto tCheck = std::chrono::steady_clock::now();
+  startsOf.resize(edges.size());
+  parallelFor(0, edges.size(), kMinChecksPerThread, [&](std::size_t i) {
+    startsOf[i] = checkEdgeQuery(edges[i], cars).empty() ? edgeStartCount(edges[i], opt) : 0;
+  });
+  timings.packMs += msSince(tCheck);
   const ChunkLayout<T> one(1, n);
   const std::size_t resident = std::size_t(sms) * std::size_t(std::max(1, shape.blocksPerSm));
+  // Chunks of whole edges: at most kMaxChunkBytes of buffers (or what was asked), the starts
+  // of kChunkEdgesTarget edges or one wave of resident blocks, whichever is more. A chunk
+  // closes before the edge that would overflow it.
   if (chunkStarts == 0) {
-    std::size_t total = 0;  // bad edges counted too: a bound is enough
-    for (const EdgeQuery& q : edges) total += std::size_t(edgeStartCount(q, opt));
     const std::size_t byMemory =
         std::clamp<std::size_t>(kMaxChunkBytes / (one.inBytes + one.outBytes), kMaxStarts, std::size_t(1) << 18);
-    const std::size_t quarter = (total + kSlots - 1) / kSlots + std::size_t(kMaxStarts);
     const std::size_t perEdge = std::size_t(edgeStartCount(EdgeQuery{}, opt));  // an edge without a guess
     const std::size_t wave = std::max(kChunkEdgesTarget * std::max<std::size_t>(perEdge, 1), resident);
-    chunkStarts = std::min(byMemory, std::max(kMinChunkStarts, std::min(quarter, wave)));
+    chunkStarts = std::min(byMemory, wave);
   }
   chunkStarts = std::max<std::size_t>(chunkStarts, kMaxStarts + 1);
 
@@ -291,10 +298,11 @@ void CudaBackend::Impl::solve(Span<const EdgeQuery> edges, Span<const DubinsCar>
   uploadCached(dFrac, fracCache, frac.data(), frac.size() * sizeof(T));
   const T* fracDev = reinterpret_cast<const T*>(dFrac.data());
 
-  timings = CudaSolveTimings();
   auto finish = [&](Slot& slot) {
     if (!slot.busy) return;
+    const auto tWait = std::chrono::steady_clock::now();
     GTO_CUDA_CHECK(cudaEventSynchronize(slot.done));
+    timings.waitMs += msSince(tWait);
     slot.busy = false;
     float gpuMs = 0;
     if (slot.count > 0) GTO_CUDA_CHECK(cudaEventElapsedTime(&gpuMs, slot.begin, slot.done));
@@ -330,10 +338,9 @@ void CudaBackend::Impl::solve(Span<const EdgeQuery> edges, Span<const DubinsCar>
     slot.hostKnots = slot.deviceKnots = false;
     while (end < edges.size()) {
       const EdgeQuery& q = edges[end];
-      const bool good = checkEdgeQuery(q, cars).empty();
-      const std::size_t starts = good ? std::size_t(edgeStartCount(q, opt)) : 0;
+      const std::size_t starts = std::size_t(startsOf[end]);
       if (count + starts > chunkStarts) break;
-      slot.first.push_back(good ? count : kNoProblem);
+      slot.first.push_back(starts > 0 ? count : kNoProblem);
       // Only an edge's last start can be the warm one (edgeStartIsWarm).
       if (starts > 0) {
         slot.hostKnots = slot.hostKnots || !edgeStartIsWarm(q, opt, 0);
@@ -353,19 +360,11 @@ void CudaBackend::Impl::solve(Span<const EdgeQuery> edges, Span<const DubinsCar>
       const std::size_t first = slot.first[i - e];
       if (first == kNoProblem) return;
       const EdgeQuery& q = edges[i];
-      const int starts = edgeStartCount(q, opt);
-      for (int s = 0; s < starts; ++s) {
+      for (int s = 0; s < startsOf[i]; ++s) {
         // The warm start's knots are sampled on the device from its path; the others' here.
-        EdgeStartHead<T> head;
         cuda::DubinsKernelProblem<T>& pr = prob[first + std::size_t(s)];
-        pr.warm = buildEdgeStartParts(q, cars[q.car], opt, s, frac.data(), &head, &pr.warmPath,
+        pr.warm = buildEdgeStartParts(q, cars[q.car], opt, s, frac.data(), &pr.head, &pr.warmPath,
                                       wIn + (first + std::size_t(s)) * std::size_t(n + 1));
-        pr.start = head.start;
-        pr.goal = head.goal;
-        pr.hMin = head.hMin;
-        pr.h0 = head.h0;
-        pr.mu0 = head.mu0;
-        pr.centralStart = head.centralStart;
       }
     });
     timings.packMs += msSince(tPack);

@@ -39,6 +39,8 @@ struct CudaSolveTimings {
   double packMs = 0;    ///< host: checks and initial guesses into the pinned buffers
   double gpuMs = 0;     ///< device: upload, kernel and download (CUDA events)
   double unpackMs = 0;  ///< host: best start per edge, physical units, trajectories
+  double waitMs = 0;    ///< host: blocked until a chunk's download is done
+  double totalMs = 0;   ///< the whole call, from entry to return
 };
 
 /// The GPU backend. Device buffers and pinned staging buffers are kept between calls and
@@ -73,9 +75,8 @@ class CudaBackend final : public SteerBackend {
   CudaSolveTimings lastTimings();
   /// Name of the device in use, e.g. "NVIDIA H100 80GB HBM3".
   std::string deviceName() const;
-  /// Largest number of starts one chunk takes (0, the default: a quarter of the batch, but at
-  /// most the starts of 1,024 edges or one wave of resident blocks if more, at least 64, at most
-  /// what 128 MB of buffers hold).
+  /// Largest number of starts one chunk takes (0, the default: the starts of 1,024 edges, or
+  /// one wave of resident blocks if more, at most what 128 MB of buffers hold).
   void setChunkStarts(std::size_t starts) { chunkStarts_ = starts; }
   /// Threads per block (0: dubinsBlockThreads(N), the default). For tuning only: the CPU
   /// backends order their reductions by the default, so other values agree with them only

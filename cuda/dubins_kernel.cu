@@ -40,17 +40,18 @@ __global__ void __launch_bounds__(256, 1) dubinsSolveKernel(const DubinsKernelAr
   for (int p = int(blockIdx.x); p < a.count; p += int(gridDim.x)) {
     const Vector<T, 4>* win = a.wIn + std::size_t(p) * (n + 1);
     ex.forEach(n + 1, [&](int k) { wk.w[k] = win[k]; });
+    const EdgeStartHead<T>& head = a.problems[p].head;
     DubinsBlockProblem<T> prob;
     prob.n = n;
-    prob.start = a.problems[p].start;
-    prob.goal = a.problems[p].goal;
-    prob.hMin = a.problems[p].hMin;
+    prob.start = head.start;
+    prob.goal = head.goal;
+    prob.hMin = head.hMin;
     prob.cost = a.cost;
     prob.scale = a.scale;
-    prob.mu0 = a.problems[p].mu0;
-    prob.centralStart = a.problems[p].centralStart;
+    prob.mu0 = head.mu0;
+    prob.centralStart = head.centralStart;
     DubinsBlockSolver<T, CudaBlockExec> solver(ex, prob, a.opt, wk);
-    const DubinsBlockResult<T> res = solver.solve(a.problems[p].h0);
+    const DubinsBlockResult<T> res = solver.solve(head.h0);
     Vector<T, 4>* wout = a.wOut + std::size_t(p) * (n + 1);
     ex.forEach(n + 1, [&](int k) { wout[k] = wk.w[k]; });
     if (threadIdx.x == 0) a.results[p] = res;
@@ -68,7 +69,7 @@ __global__ void dubinsWarmKnotsKernel(const DubinsKernelArgs<T> a, const T* frac
   if (!pr.warm) return;
   const int k = int(t - p * knots);
   const DubinsWarmSampler<T> sampler(pr.warmPath);
-  wIn[t] = dubinsWarmStartKnot(sampler, k, a.n, frac[k], pr.start, pr.goal);
+  wIn[t] = dubinsWarmStartKnot(sampler, k, a.n, frac[k], pr.head.start, pr.head.goal);
 }
 
 /// Problem p's defects on warp p: lane l takes intervals l, l + 32, ...; the maxima meet by

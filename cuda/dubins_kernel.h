@@ -15,13 +15,8 @@ namespace gto::cuda {
 /// One start as the kernel reads it (normalized units).
 template <typename T>
 struct DubinsKernelProblem {
-  Vector<T, 3> start;  ///< start pose
-  Vector<T, 3> goal;   ///< goal pose
-  T hMin;              ///< bound of the interval length
-  T h0;                ///< initial interval length
-  T mu0;               ///< initial barrier parameter
-  bool centralStart;   ///< bound multipliers start at mu0 / slack
-  bool warm;           ///< knots sampled on the device from warmPath (else the host's, in wIn)
+  EdgeStartHead<T> head;       ///< poses, bound, initial h and barrier
+  bool warm;                   ///< knots sampled on the device from warmPath (else the host's, in wIn)
   DubinsWarmPath<T> warmPath;  ///< the analytic warm start, where warm
 };
 

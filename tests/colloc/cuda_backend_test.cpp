@@ -295,7 +295,9 @@ TEST(CudaBackend, SmallChunksPipelineAndAsyncSubmit) {
   opt.intervals = 24;
   gpu.setChunkStarts(std::size_t(1) << 20);  // the whole batch in one chunk
   const auto whole = gpu.solve(qs, kCars, opt);
-  gpu.setChunkStarts(0);  // the default: four chunks of 13 or 11 edges (7 starts each), four streams
+  gpu.setChunkStarts(0);  // the default: one chunk here (at most 1,024 edges' starts)
+  expectBitIdentical(gpu.solve(qs, kCars, opt), whole);
+  gpu.setChunkStarts(100);  // 14 edges (98 starts) a chunk: four chunks, one a stream
   expectBitIdentical(gpu.solve(qs, kCars, opt), whole);
   gpu.setChunkStarts(10);  // one edge (7 starts) a chunk: 50 chunks over the four streams
   expectBitIdentical(gpu.solve(qs, kCars, opt), whole);
@@ -340,13 +342,9 @@ void warmKnotsAndDefectsOnTheDevice(int n, bool graded) {
   for (std::size_t i = 0; i < qs.size(); ++i) {
     for (int s = 0; s < gto::edgeStartCount(qs[i], opt); ++s) {
       gto::cuda::DubinsKernelProblem<T> pr{};
-      gto::EdgeStartHead<T> head;
       w.resize(w.size() + knots, gto::Vector<T, 4>(T(-7), T(-7), T(-7), T(-7)));
-      pr.warm = gto::buildEdgeStartParts(qs[i], kCars[qs[i].car], opt, s, frac.data(), &head, &pr.warmPath,
+      pr.warm = gto::buildEdgeStartParts(qs[i], kCars[qs[i].car], opt, s, frac.data(), &pr.head, &pr.warmPath,
                                          w.data() + w.size() - knots);
-      pr.start = head.start;
-      pr.goal = head.goal;
-      pr.h0 = head.h0;
       probs.push_back(pr);
       gto::DubinsNlp<T> nlp;
       gto::DubinsPoint<T> x;

@@ -48,18 +48,6 @@ extern template void buildEdgeStart<double>(const EdgeQuery&, const DubinsCar&, 
 extern template void buildEdgeStart<float>(const EdgeQuery&, const DubinsCar&, const SolveOptions&, int,
                                            DubinsNlp<float>*, DubinsPoint<float>*);
 
-/// What a start is short of its mesh and knots: the NLP's per-start data and the initial
-/// interval length.
-template <typename T>
-struct EdgeStartHead {
-  Vector<T, 3> start;         ///< start pose (normalized)
-  Vector<T, 3> goal;          ///< goal pose, heading on the branch the guess ends on
-  T hMin = T(0);              ///< lower bound of the interval length
-  T h0 = T(0);                ///< initial interval length
-  T mu0 = T(0.1);             ///< initial barrier parameter
-  bool centralStart = false;  ///< bound multipliers start on the central path
-};
-
 /// Start s of a checked query in parts, for a caller that samples the warm start elsewhere
 /// (the CUDA backend, on the device): the head, and the n + 1 knots into w, unless start s
 /// is the analytic warm start; that one leaves w alone, puts its path into *warm and returns

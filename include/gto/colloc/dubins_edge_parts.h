@@ -15,6 +15,18 @@
 
 namespace gto {
 
+/// What a start is short of its mesh and knots: the NLP's per-start data and the initial
+/// interval length.
+template <typename T>
+struct EdgeStartHead {
+  Vector<T, 3> start;         ///< start pose (normalized)
+  Vector<T, 3> goal;          ///< goal pose, heading on the branch the guess ends on
+  T hMin = T(0);              ///< lower bound of the interval length
+  T h0 = T(0);                ///< initial interval length
+  T mu0 = T(0.1);             ///< initial barrier parameter
+  bool centralStart = false;  ///< bound multipliers start on the central path
+};
+
 /// The analytic warm start of a normalized edge (start at the origin, rho = 1): knot k lies at
 /// arclength len * frac_k along path, with the turn rate of the segment there.
 template <typename T>
@@ -24,48 +36,24 @@ struct DubinsWarmPath {
   T len = T(0);        ///< the length sampled: the path's, at least 1e-3
 };
 
-/// The knots of a warm path: the poses at the segment starts once, then a pose per knot, the
-/// operations of DubinsPathSampler (whose poses it indexes at run time, which a kernel would
-/// keep in local memory) with the segment picked by selects.
+/// The knots of a warm path: DubinsPathSampler's poses (the poses at the segment starts
+/// once, then an advance a knot) with the turn rates of their segments.
 template <typename T>
 class DubinsWarmSampler {
  public:
-  /// Sampler of wp (the poses after its first one and two segments).
-  GTO_HD_INLINE explicit DubinsWarmSampler(const DubinsWarmPath<T>& wp) : wp_(wp) {
-    x1_ = T(0);
-    y1_ = T(0);
-    th1_ = wp.th0;
-    detail::dubinsAdvance(dubinsTurn(wp.path.word, 0), wp.path.seg[0], wp.path.rho, &x1_, &y1_, &th1_);
-    x2_ = x1_;
-    y2_ = y1_;
-    th2_ = th1_;
-    detail::dubinsAdvance(dubinsTurn(wp.path.word, 1), wp.path.seg[1], wp.path.rho, &x2_, &y2_, &th2_);
-  }
+  /// Sampler of wp.
+  GTO_HD_INLINE explicit DubinsWarmSampler(const DubinsWarmPath<T>& wp)
+      : wp_(wp), poses_(wp.path, Vector<T, 3>(T(0), T(0), wp.th0)) {}
 
   /// Knot at time fraction f: (x, y, theta) at arclength len * f, and the turn rate of the
   /// segment containing it (the last one at and beyond the end).
   GTO_HD_INLINE Vector<T, 4> knot(T f) const {
     const DubinsPath<T>& p = wp_.path;
     const T s = wp_.len * f;
-    // The pose: DubinsPathSampler::at(s).
-    T rest = (s < T(0) ? T(0) : s) / p.rho;
-    int m = 0;
-    if (!(rest < p.seg[0])) {
-      rest -= p.seg[0];
-      m = 1;
-      if (!(rest < p.seg[1])) {
-        rest -= p.seg[1];
-        m = 2;
-      }
-    }
-    const T seg = m == 0 ? p.seg[0] : (m == 1 ? p.seg[1] : p.seg[2]);
-    T x = m == 0 ? T(0) : (m == 1 ? x1_ : x2_);
-    T y = m == 0 ? T(0) : (m == 1 ? y1_ : y2_);
-    T th = m == 0 ? wp_.th0 : (m == 1 ? th1_ : th2_);
-    detail::dubinsAdvance(dubinsTurn(p.word, m), rest < seg ? rest : seg, p.rho, &x, &y, &th);
+    const Vector<T, 3> q = poses_.at(s);
     // The turn rate: the segment where the running sum of lengths first exceeds s (a test of
-    // its own, kept as the warm start always made it; it may pick the neighbour of m at a
-    // segment's end).
+    // its own, kept as the warm start always made it; at a segment's end it may differ from
+    // the segment at() advanced along).
     int turnSeg = 2;
     T acc = T(0);
     GTO_UNROLL
@@ -73,12 +61,12 @@ class DubinsWarmSampler {
       acc += p.seg[k];
       if (turnSeg == 2 && k < 2 && s < acc) turnSeg = k;
     }
-    return Vector<T, 4>(x, y, th, T(dubinsTurn(p.word, turnSeg)));
+    return Vector<T, 4>(q.template ve<0>(), q.template ve<1>(), q.template ve<2>(), T(dubinsTurn(p.word, turnSeg)));
   }
 
  private:
   DubinsWarmPath<T> wp_;
-  T x1_, y1_, th1_, x2_, y2_, th2_;  // poses at the starts of segments 1 and 2
+  DubinsPathSampler<T> poses_;
 };
 
 /// Knot k (0..n) of a warm start from its sampler: the sample at time fraction frac_k, with

@@ -419,8 +419,9 @@ GTO_HD Vector<T, 3> dubinsPoseAt(const DubinsPath<T>& p, const Vector<T, 3>& a, 
 /// Poses along one path at many arclengths (a warm start's knots): the poses after the first
 /// one and two segments are computed once, so a pose costs the advance along its own segment
 /// instead of three. Each pose has dubinsPoseAt's value (the same operations, less the advances
-/// of length zero after the pose's segment, which change at most the sign of a zero). Meant for
-/// the host: at() indexes its poses by a runtime segment, which a kernel keeps in local memory.
+/// of length zero after the pose's segment, which change at most the sign of a zero). The pose
+/// of a segment is picked by selects, not by a runtime index, so that a kernel keeps the
+/// sampler in registers (the CUDA backend samples warm starts with it, a thread a knot).
 template <typename T>
 class DubinsPathSampler {
  public:
@@ -452,7 +453,9 @@ class DubinsPathSampler {
       }
     }
     const T seg = m == 0 ? p_.seg[0] : (m == 1 ? p_.seg[1] : p_.seg[2]);
-    T x = x_[m], y = y_[m], th = th_[m];
+    T x = m == 0 ? x_[0] : (m == 1 ? x_[1] : x_[2]);
+    T y = m == 0 ? y_[0] : (m == 1 ? y_[1] : y_[2]);
+    T th = m == 0 ? th_[0] : (m == 1 ? th_[1] : th_[2]);
     detail::dubinsAdvance(dubinsTurn(p_.word, m), rest < seg ? rest : seg, p_.rho, &x, &y, &th);
     Vector<T, 3> q;
     q.template ve<0>() = x;
