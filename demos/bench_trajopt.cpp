@@ -3,8 +3,10 @@
 /// seed's three figures: (1) one pair, runtime vs N; (2) ten pairs, average runtime vs N;
 /// (3) N = 200, runtime vs batch size. Also edges/s, Newton iterations per start, and the
 /// share of edges that converged; end-to-end latency percentiles of solve() on one batch
-/// (--latency-reps); for the CUDA backend the kernel's shape, registers and local memory. Wall-clock times of whole batch solves (steady clock),
-/// after one warm-up solve per configuration; medians over --reps repetitions.
+/// (--latency-reps); for the CUDA backend the kernel's shape, registers and local memory.
+/// Wall-clock times of whole solve() calls (steady clock), after one warm-up solve per
+/// configuration; medians over --reps repetitions. Freeing a batch's results is the caller's
+/// and is timed apart ("free"; until 2026-12-23 it was inside the figures).
 /// Pairs are seeded random (separation 0.5..20 rho, uniform headings), the same for every
 /// backend. Exit status: 0 ok, 2 bad usage.
 #include <algorithm>
@@ -96,6 +98,8 @@ struct Row {
   double medianSeconds = 0, minSeconds = 0, maxSeconds = 0;
   double itersPerStart = 0, convergedShare = 0;
   double packMs = -1, gpuMs = -1, unpackMs = -1;  // CUDA backend: last solve's parts
+  double waitMs = -1, totalMs = -1;                // CUDA backend: host blocked; the whole call
+  double freeMs = 0;  // median time to free a batch's results (not in medianSeconds)
 };
 
 Row measure(gto::SteerBackend& be, const std::vector<gto::EdgeQuery>& qs, const std::vector<gto::DubinsCar>& cars,
@@ -106,19 +110,28 @@ Row measure(gto::SteerBackend& be, const std::vector<gto::EdgeQuery>& qs, const 
   row.intervals = opt.intervals;
   row.batch = qs.size();
   be.solve(qs, cars, opt);  // warm-up: pools, allocations, caches
-  std::vector<double> t;
+  // solve() alone is timed; freeing the previous call's results (the caller's, and at 10^5
+  // edges some tens of milliseconds: 3 vectors an edge, allocated by the unpacking threads)
+  // is timed apart.
+  std::vector<double> t, tFree;
   std::vector<gto::EdgeResult> res;
   for (int r = 0; r < reps; ++r) {
     const auto t0 = Clock::now();
-    res = be.solve(qs, cars, opt);
+    std::vector<gto::EdgeResult> out = be.solve(qs, cars, opt);
     t.push_back(std::chrono::duration<double>(Clock::now() - t0).count());
+    const auto t1 = Clock::now();
+    res = std::move(out);
+    tFree.push_back(std::chrono::duration<double>(Clock::now() - t1).count());
   }
+  row.freeMs = 1e3 * median(tFree);
 #ifdef GTO_HAVE_CUDA_BACKEND
   if (auto* cu = dynamic_cast<gto::CudaBackend*>(&be)) {
     const gto::CudaSolveTimings ct = cu->lastTimings();
     row.packMs = ct.packMs;
     row.gpuMs = ct.gpuMs;
     row.unpackMs = ct.unpackMs;
+    row.waitMs = ct.waitMs;
+    row.totalMs = ct.totalMs;
   }
 #endif
   row.medianSeconds = median(t);
@@ -155,9 +168,9 @@ Latency measureLatency(gto::SteerBackend& be, const std::vector<gto::EdgeQuery>&
   std::vector<double> t;
   for (int r = 0; r < reps; ++r) {
     const auto t0 = Clock::now();
-    be.solve(qs, cars, opt);
+    const std::vector<gto::EdgeResult> res = be.solve(qs, cars, opt);
     t.push_back(std::chrono::duration<double>(Clock::now() - t0).count());
-  }
+  }  // the results are freed outside the timing, as in measure()
   std::sort(t.begin(), t.end());
   auto pct = [&](double p) { return t[std::min(t.size() - 1, std::size_t(p * double(t.size() - 1) + 0.5))]; };
   l.p50 = pct(0.5);
@@ -265,7 +278,10 @@ int main(int argc, char** argv) try {
       std::printf("%-8s %-9s %6d %8zu %12.6f %12.4f %10.1f %8.1f %6.3f", r.figure.c_str(), r.backend.c_str(),
                   r.intervals, r.batch, r.medianSeconds, 1e3 * r.medianSeconds / double(r.batch),
                   double(r.batch) / r.medianSeconds, r.itersPerStart, r.convergedShare);
-      if (r.gpuMs >= 0) std::printf("  pack %.2f gpu %.2f unpack %.2f ms", r.packMs, r.gpuMs, r.unpackMs);
+      if (r.gpuMs >= 0)
+        std::printf("  pack %.2f gpu %.2f unpack %.2f wait %.2f total %.2f ms", r.packMs, r.gpuMs, r.unpackMs,
+                    r.waitMs, r.totalMs);
+      std::printf("  free %.2f ms", r.freeMs);
       std::printf("\n");
       std::fflush(stdout);
       rows.push_back(r);
@@ -337,7 +353,8 @@ int main(int argc, char** argv) try {
                              {"max_s", r.maxSeconds}, {"per_edge_ms", 1e3 * r.medianSeconds / double(r.batch)},
                              {"edges_per_s", double(r.batch) / r.medianSeconds},
                              {"iterations_per_start", r.itersPerStart}, {"converged_share", r.convergedShare},
-                             {"pack_ms", r.packMs}, {"gpu_ms", r.gpuMs}, {"unpack_ms", r.unpackMs}});
+                             {"pack_ms", r.packMs}, {"gpu_ms", r.gpuMs}, {"unpack_ms", r.unpackMs},
+                             {"wait_ms", r.waitMs}, {"total_ms", r.totalMs}, {"free_ms", r.freeMs}});
       std::ofstream out(json);
       out << j.dump(2) << "\n";
       if (!out) {
