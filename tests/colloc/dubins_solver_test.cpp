@@ -295,6 +295,45 @@ TEST(DubinsSolver, FloatPrecisionTracksDouble) {
   EXPECT_GE(within, 98);
 }
 
+// Float at N = 200 from the warm start: a line search that stalls at rounding (the dual
+// residual's float sums) ends as converged when the point is as good as the float solves that
+// converge outright: its cost within 1e-3 of double's optimum, its controls taking the car to
+// the goal under dense RK4. Before kDubinsAcceptDualFactor, 27 of these 200 edges failed (173 converged).
+TEST(DubinsSolver, FloatAtN200AcceptsStallsAtRounding) {
+#ifdef GTO_TEST_SANITIZE
+  const int count = 40;
+#else
+  const int count = 200;
+#endif
+  const auto qs = randomPairs(count, 2026u, 1.0);
+  const std::vector<gto::DubinsCar> cars{{1.0, 1.0}};
+  gto::SolveOptions opt;
+  opt.intervals = 200;
+  opt.starts = 0;
+  opt.dubinsWarmStart = true;
+  const auto dbl = gto::CpuParallelBackend().solve(qs, cars, opt);
+  opt.precision = gto::Precision::kFloat;
+  const auto flt = gto::CpuParallelBackend().solve(qs, cars, opt);
+  int converged = 0;
+  double worstGap = 0, worstMiss = 0;
+  for (int i = 0; i < count; ++i) {
+    ASSERT_EQ(dbl[i].status, EdgeStatus::kConverged) << i << ": " << dbl[i].message;
+    if (flt[i].status != EdgeStatus::kConverged) continue;
+    ++converged;
+    const double gap = std::abs(flt[i].cost - dbl[i].cost) / dbl[i].cost;
+    worstGap = std::max(worstGap, gap);
+    EXPECT_LE(gap, 1e-3) << i;
+    const auto end = simulate(flt[i].trajectory, 10);
+    const double miss = std::hypot(end[0] - qs[i].goal[0], end[1] - qs[i].goal[1]) / flt[i].cost;
+    worstMiss = std::max(worstMiss, miss);
+    EXPECT_LE(miss, 1e-3) << i;
+    EXPECT_LE(flt[i].maxDefect, 1e-3) << i;
+  }
+  std::printf("float N = 200: %d/%d converged, worst cost gap to double %.2e, worst RK4 end miss %.2e x length\n",
+              converged, count, worstGap, worstMiss);
+  EXPECT_GE(converged, count * 97 / 100);
+}
+
 TEST(DubinsSolver, ChordCostWarmStartAndUserGuess) {
   const auto qs = randomPairs(20, 13u, 1.0);
   const std::vector<gto::DubinsCar> cars{{1.0, 1.0}};

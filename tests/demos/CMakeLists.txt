@@ -46,7 +46,7 @@ set_tests_properties(bench_trajopt_small PROPERTIES PASS_REGULAR_EXPRESSION "par
 add_test(NAME bench_trajopt_warm_only
   COMMAND bench_trajopt --backends serial -k 0 --dubins-warm-start --intervals none --batch-sizes 5
           --batch-intervals 16 --reps 1)
-set_tests_properties(bench_trajopt_warm_only PROPERTIES PASS_REGULAR_EXPRESSION "3 +serial +16 +5 .* 1\\.000\n")
+set_tests_properties(bench_trajopt_warm_only PROPERTIES PASS_REGULAR_EXPRESSION "3 +serial +16 +5 .* 1\\.000  free [0-9.]+ ms\n")
 
 # bench_planners: a tiny forest, our BatchRRTstar and OMPL's RRT*, one short run each: both solve,
 # no re-check failure, logs readable by ompl_benchmark_statistics where ompl-demos is installed.

@@ -104,6 +104,13 @@ struct DubinsBlockProblem {
   bool centralStart = false;      ///< bound multipliers start at mu0 / slack, not 1
 };
 
+/// Dual residual accepted, as a multiple of dualTol, where the line search can make no
+/// progress (Ipopt checks no unscaled dual residual at its acceptable level). At N = 200 in
+/// float, 20 of 200 warm starts stalled with dual residuals of 1e-4 to 3e-3 (dualTol: 1e-4),
+/// primal ones of 2e-7 to 2e-5 and costs within 2e-6 to 6e-4 of double's optimum, as close as
+/// the float solves that converge (mean 1.1e-4, largest 5e-4).
+constexpr double kDubinsAcceptDualFactor = 100.0;
+
 /// Stopping rules of the phased solver, in the solver's arithmetic.
 template <typename T>
 struct DubinsBlockOptions {
@@ -111,6 +118,9 @@ struct DubinsBlockOptions {
   T primalTol = T(1e-9);  ///< max |defect|
   T dualTol = T(1e-6);    ///< max |gradient of the Lagrangian|
   T complTol = T(1e-6);   ///< max |complementarity|
+  /// max |gradient of the Lagrangian| where the line search stalls (kDubinsAcceptDualFactor
+  /// dualTol; a field, not a product in the kernel: the product moved float's registers)
+  T acceptDualTol = T(1e-4);
   int maxIterations = 200;        ///< Newton iterations
   int filterCap = kDubinsFilterCap;  ///< filter entries kept (1 .. kDubinsFilterCap)
 };
@@ -125,6 +135,7 @@ DubinsBlockOptions<T> dubinsBlockOptions(const SolveOptions& opt) {
   o.primalTol = clampTol(opt.primalTol);
   o.dualTol = clampTol(opt.dualTol);
   o.complTol = clampTol(opt.complTol);
+  o.acceptDualTol = T(kDubinsAcceptDualFactor) * o.dualTol;
   o.maxIterations = opt.maxIterations;
   o.filterCap = opt.maxIterations < kDubinsFilterCap ? (opt.maxIterations > 0 ? opt.maxIterations : 1)
                                                      : kDubinsFilterCap;
@@ -501,11 +512,13 @@ class DubinsBlockSolver : private DubinsPhiKeep<T, std::is_same<T, float>::value
       if (accepted && !ls.fType) addToFilter((T(1) - T(1e-5)) * theta0, phi0 - T(1e-5) * theta0);
       if (!accepted) {
         // Ipopt's "solved to acceptable level": no trial point is accepted, but the iterate
-        // meets every separate tolerance and its overall error is within kAcceptFactor of tol.
-        // Seen at N = 200: the step is ~1e-11 relative, the dual residual stalls at ~1e-7 from
-        // rounding, and the cost is the multi-start optimum to 1e-15.
-        if (e0.primal <= opt_.primalTol && e0.dual <= opt_.dualTol && e0.comp <= opt_.complTol &&
-            e0.overall <= kAcceptFactor * opt_.tol) {
+        // meets the primal and complementarity tolerances, its dual residual acceptDualTol
+        // (kDubinsAcceptDualFactor dualTol) and its overall error is within kAcceptFactor of tol.
+        // Seen at N = 200 in double: the step is ~1e-11 relative, the dual residual stalls at
+        // ~1e-7 from rounding, and the cost is the multi-start optimum to 1e-15. In float it
+        // stalls at 1e-4 to 3e-3 (Ipopt checks no unscaled dual residual at that level).
+        if (e0.primal <= opt_.primalTol && e0.dual <= opt_.acceptDualTol &&
+            e0.comp <= opt_.complTol && e0.overall <= kAcceptFactor * opt_.tol) {
           rep.status = EdgeStatus::kConverged;
           return rep;
         }
