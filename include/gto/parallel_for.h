@@ -21,18 +21,15 @@
 #include <thread>
 #include <vector>
 
-#if defined(__x86_64__) || defined(__i386__)
-#include <immintrin.h>
-#endif
-
 namespace gto {
 
 namespace detail {
 
-/// A spin-wait step: tells the core that this is a wait loop (x86: pause).
+/// A spin-wait step: tells the core that this is a wait loop (x86: pause, through the
+/// compiler's builtin rather than <immintrin.h> in every includer).
 inline void spinPause() {
-#if defined(__x86_64__) || defined(__i386__)
-  _mm_pause();
+#if (defined(__x86_64__) || defined(__i386__)) && (defined(__GNUC__) || defined(__clang__))
+  __builtin_ia32_pause();
 #else
   std::this_thread::yield();
 #endif
