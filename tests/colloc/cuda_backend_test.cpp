@@ -421,6 +421,38 @@ TEST(CudaBackend, WarmKnotsAndDefectsOnTheDeviceAreTheHosts) {
   warmKnotsAndDefectsOnTheDevice<double>(37, true);
 }
 
+// Edges with a user guess (knots written by the host) among warm-start edges (knots sampled on
+// the device) in one batch: the CPU's answers, and the same bits when the chunks hold guesses
+// only, warm starts only, or both.
+TEST(CudaBackend, UserGuessesAmongWarmStarts) {
+  GTO_REQUIRE_GPU();
+  gto::CudaBackend gpu;
+  gto::CpuParallelBackend cpu;
+  auto qs = gto::test::randomPairs(60, 31u, 2.0);
+  for (std::size_t i = 0; i < qs.size(); i += 3) qs[i].car = 1;
+  gto::SolveOptions seedOpt;
+  seedOpt.intervals = 16;
+  const auto seeds = cpu.solve(qs, kCars, seedOpt);  // real trajectories as the guesses
+  for (std::size_t i = 0; i < 20; ++i) {
+    ASSERT_EQ(seeds[i].status, EdgeStatus::kConverged) << i;
+    qs[i].guess = &seeds[i].trajectory;  // edges 0-19 guessed, 20-59 warm
+  }
+  for (auto prec : {gto::Precision::kDouble, gto::Precision::kFloat}) {
+    gto::SolveOptions opt;
+    opt.intervals = 24;
+    opt.starts = 0;
+    opt.dubinsWarmStart = true;
+    opt.precision = prec;
+    const bool isFloat = prec == gto::Precision::kFloat;
+    const auto whole = gpu.solve(qs, kCars, opt);
+    expectAgree(whole, cpu.solve(qs, kCars, opt), isFloat ? 1e-4 : 1e-9,
+                std::string("user guesses among warm starts, ") + (isFloat ? "float" : "double"));
+    gpu.setChunkStarts(9);  // nine edges a chunk: guesses only, then both (18-26), then warm only
+    expectBitIdentical(gpu.solve(qs, kCars, opt), whole);
+    gpu.setChunkStarts(0);
+  }
+}
+
 TEST(CudaBackend, MillionEdgeBatchIsChunkedAndCorrect) {
   GTO_REQUIRE_GPU();
   gto::CudaBackend gpu;
