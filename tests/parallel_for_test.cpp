@@ -84,9 +84,9 @@ TEST(ParallelFor, NestedAndConcurrentCallers) {
   for (int c = 0; c < 6; ++c) EXPECT_EQ(sums[c], 50L * (299L * 300 / 2 + 300L * c)) << c;
 }
 
-// The spin time before the pool's threads sleep: GTO_POOL_SPIN_US, 1 ms by default; and a
-// pool that sleeps at once, or spins for long, still runs every job (calls far apart, so that
-// the threads have gone to sleep between them, and back to back).
+// The spin time before the pool's threads sleep: GTO_POOL_SPIN_US, 1 ms by default (read here
+// call by call; the process's pool read it once, at its start). And that pool runs every job
+// both back to back, while its threads spin, and 3 ms apart, after they have gone to sleep.
 TEST(ParallelFor, SpinTimeFromTheEnvironment) {
   const char* old = std::getenv("GTO_POOL_SPIN_US");
   const std::string saved = old != nullptr ? old : "";

@@ -113,7 +113,8 @@ TEST(DubinsEdgeParts, WarmSamplerPosesAndTurnRates) {
 }
 
 // buildEdgeStartParts plus a knot at a time (the kernel's way) is buildEdgeStart, for every
-// kind of start; and the warm start's last sample lies on the goal (the path is the right one).
+// kind of start; and the warm start's knots are, independently, poses along the analytic
+// path (dubinsShortestPath, dubinsPoseAt), whose last one lies on the goal.
 template <typename T>
 void partsCase(bool graded) {
   const Batch b = makeBatch(90, 777u);
@@ -146,6 +147,22 @@ void partsCase(bool graded) {
           for (const auto& k : w) EXPECT_EQ(k[0], T(-7)) << "the warm start's knots are not the host's to write";
           const gto::DubinsWarmSampler<T> sampler(wp);
           for (int k = 0; k <= n; ++k) w[k] = gto::dubinsWarmStartKnot(sampler, k, n, frac[k], head.start, head.goal);
+          // Independently of the sampler: the path is dubinsShortestPath's of the normalized pair,
+          // the interior knots are dubinsPoseAt's poses along it (== takes -0 for +0), h0 is its
+          // length over n, the barrier starts small on the central path.
+          const double th0 = std::remainder(q.start[2], 2 * M_PI), rho = car.rho;
+          const gto::Vector<T, 3> a(T(0), T(0), T(th0));
+          const gto::Vector<T, 3> goalN(T((q.goal[0] - q.start[0]) / rho), T((q.goal[1] - q.start[1]) / rho),
+                                        T(q.goal[2] - (q.start[2] - th0)));
+          const gto::DubinsPath<T> ref = gto::dubinsShortestPath(a, goalN, T(1));
+          EXPECT_EQ(ref.word, wp.path.word);
+          const T len = std::max(ref.length(), T(1e-3));
+          EXPECT_TRUE(sameBits(head.h0, len / T(n)));
+          EXPECT_TRUE(sameBits(head.mu0, T(gto::kDubinsWarmStartMu0)));
+          for (int k = 1; k < n; ++k) {
+            const gto::Vector<T, 3> pose = gto::dubinsPoseAt(ref, a, len * frac[k]);
+            for (int i = 0; i < 3; ++i) ASSERT_EQ(w[k][i], pose[i]) << "n " << n << " knot " << k << " component " << i;
+          }
           // The path's end is the goal, to the path's own accuracy.
           const gto::Vector<T, 4> end = sampler.knot(T(1));
           const double tol = std::is_same<T, float>::value ? 2e-4 : 1e-9;
