@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 #include <random>
+#include <utility>
 
 #include "gto/linalg/lu.h"
 #include "linalg/decomp_test_util.h"
@@ -127,6 +128,42 @@ void expectCompactIsFullBitForBit(const gto::Matrix<T, N, N>& a, std::mt19937& r
       else
         EXPECT_EQ(xc(i, j), xf(i, j)) << i << ", " << j;
     }
+  // perm() is the pivots' swaps applied to the identity, and solveGathered(), reading b in
+  // that order, gives solve()'s bits, for both storages.
+  int order[N];
+  for (int i = 0; i < N; ++i) order[i] = i;
+  for (int k = 0; k < N; ++k) std::swap(order[k], order[full.pivot(k)]);
+  for (int i = 0; i < N; ++i) {
+    EXPECT_EQ(full.perm(i), order[i]) << i;
+    EXPECT_EQ(compact.perm(i), order[i]) << i;
+  }
+  const gto::Vector<T, N> gf = full.solveGathered([&](int i) { return b(i, 1); });
+  const gto::Vector<T, N> gc = compact.solveGathered([&](int i) { return b(i, 1); });
+  for (int i = 0; i < N; ++i) {
+    if (std::isnan(xf(i, 1))) {
+      EXPECT_TRUE(std::isnan(gf[i]) && std::isnan(gc[i])) << i;
+    } else {
+      EXPECT_EQ(gf[i], xf(i, 1)) << i;
+      EXPECT_EQ(gc[i], xc(i, 1)) << i;
+    }
+  }
+}
+
+// perm() against a permutation known in advance: for A with A(i, s(i)) = 1, partial pivoting
+// takes at step k the row holding column k's 1, so P A = I and row k of P A is row s^-1(k).
+TEST(Lu, PermOfAPermutationMatrixIsItsInverse) {
+  constexpr int N = 11;  // past 8: the 64-bit word
+  const int s[N] = {3, 7, 0, 10, 1, 9, 4, 2, 8, 6, 5};
+  gto::Matrix<double, N, N> a = gto::Matrix<double, N, N>::zero();
+  for (int i = 0; i < N; ++i) a(i, s[i]) = 1.0;
+  const gto::Lu<double, N> lu(a);
+  ASSERT_TRUE(lu.ok());
+  for (int k = 0; k < N; ++k) EXPECT_EQ(s[lu.perm(k)], k) << k;
+  gto::Vector<double, N> b;
+  for (int i = 0; i < N; ++i) b[i] = 1.5 + i;
+  // A x = b with A a permutation: x(s(i)) = b(i).
+  const gto::Vector<double, N> x = lu.solveGathered([&](int i) { return b[i]; });
+  for (int i = 0; i < N; ++i) EXPECT_EQ(x[s[i]], b[i]) << i;
 }
 
 template <typename T>
@@ -152,9 +189,10 @@ TEST(Lu, CompactStorageIsTheFullFactorBitForBitDouble) { sweepCompact<double>();
 
 // What compact storage is for: the 7 x 7 factors of the Dubins kernel's shared workspace.
 TEST(Lu, CompactStorageDropsTheReciprocalsRatioAndParity) {
-  EXPECT_EQ(sizeof(gto::Lu<float, 7, gto::LuStorage::kCompact>), 49 * 4 + 7 + 1u);
-  EXPECT_EQ(sizeof(gto::Lu<double, 7, gto::LuStorage::kCompact>), 49 * 8 + 7 + 1u);
-  EXPECT_EQ(sizeof(gto::Lu<float, 7>), 240u);
+  // Factors, pivots, status, the composed permutation (4 bytes; double pads to 8).
+  EXPECT_EQ(sizeof(gto::Lu<float, 7, gto::LuStorage::kCompact>), 49 * 4 + 7 + 1 + 4u);
+  EXPECT_EQ(sizeof(gto::Lu<double, 7, gto::LuStorage::kCompact>), 49 * 8 + 7 + 1 + 8u);
+  EXPECT_EQ(sizeof(gto::Lu<float, 7>), 244u);
 }
 
 TEST(Lu, TightToleranceFlagsIllConditioned) {

@@ -968,13 +968,18 @@ class DubinsBlockSolver : private DubinsPhiKeep<T, std::is_same<T, float>::value
 
   /// Offset of the coupling columns (the knot variables) inside a block.
   static constexpr int kW = kB - kC;
+  /// Float's kernel skips the factor's untaken row swaps by warp votes and forms the back
+  /// substitution's right-hand sides in pivot order (the same bits either way). Double's
+  /// kernel, at 254 registers, would spill with either (a 32-byte stack frame, ptxas sm_90).
+  static constexpr bool kLeanSwaps = Work::kCompact;
 
-  /// P^-1 times column c of a coupling M, placed in the knot rows of a block.
+  /// P^-1 times column c of a coupling M (read in P's pivot order, see Lu::solveGathered).
   GTO_HD_INLINE static BVec solveCouplingColumn(const Factor& P, const Coupling& M, int c) {
-    BVec v;
-    GTO_UNROLL
-    for (int i = 0; i < kB; ++i) v[i] = M(i, c);
-    return P.solve(v);
+    return P.solveGathered([&](int i) { return M(i, c); });
+  }
+  /// P^-1 times column c of a right-hand side block (read in P's pivot order).
+  GTO_HD_INLINE static BVec solveRhsColumn(const Factor& P, const Matrix<T, kB, 2>& r, int c) {
+    return P.solveGathered([&](int i) { return r(i, c); });
   }
   /// Column c of an eliminated block's b = P^-1 Lc, as a block vector.
   GTO_HD_INLINE static BVec elimColumn(const DubinsElimScratch<T>& es, int c) {
@@ -1012,7 +1017,7 @@ class DubinsBlockSolver : private DubinsPhiKeep<T, std::is_same<T, float>::value
   GTO_HD_INLINE static bool factorBlock(Factor& P) {
     Factor f;
     f.storage() = P.storage();
-    f.factorInPlace(kPivotTol);
+    f.template factorInPlace<kLeanSwaps>(kPivotTol);
     P = f;
     return f.ok();
   }
@@ -1040,12 +1045,8 @@ class DubinsBlockSolver : private DubinsPhiKeep<T, std::is_same<T, float>::value
           const int odd = s * (2 * m + 1);
           GTO_UNROLL
           for (int r = 0; r < kB; ++r) wk_.U[odd](r, c) = odd + s <= positions() ? wk_.L[odd + s](r, c) : T(0);
-          // Unit vector e_{kW + c}, written with constant indices: a register array indexed
-          // by a runtime value would go to local memory on the GPU.
-          BVec v;
-          GTO_UNROLL
-          for (int i = 0; i < kB; ++i) v[i] = i == kW + c ? T(1) : T(0);
-          const BVec x = P.solve(v);
+          // The unit vector e_{kW + c}, read in pivot order.
+          const BVec x = P.solveGathered([&](int i) { return i == kW + c ? T(1) : T(0); });
           GTO_UNROLL
           for (int r = 0; r < kC; ++r) es.g(r, c) = x[kW + r];
         } else {
@@ -1098,6 +1099,40 @@ class DubinsBlockSolver : private DubinsPhiKeep<T, std::is_same<T, float>::value
     return ok0 > T(0);
   }
 
+  /// The back substitution's solve at odd position i of stride s, column c:
+  /// P_i^-1 (r_i - L_i x_{i-s} - U_i^T x_{i+s}), the x's already in r.
+  GTO_HD_INLINE BVec backSolveColumn(int i, int s, int c) const {
+    const BVec xl = colAt(wk_.r[i - s], c);
+    const bool right = i + s <= positions();
+    if constexpr (!kLeanSwaps) {
+      BVec v = colAt(wk_.r[i], c);
+      v = v - couplingTimes(wk_.L[i], xl);
+      if (right) v = v - couplingTransposeTimes(wk_.U[i], colAt(wk_.r[i + s], c));
+      return wk_.P[i].solve(v);
+    } else {
+      // The right-hand side's rows formed in P_i's pivot order (row q of L_i read from
+      // memory, U_i^T x_r's knot rows computed and picked by selects), by the operations
+      // of the branch above in the same order: the same bits.
+      BVec yr = BVec::zero();
+      if (right) yr = couplingTransposeTimes(wk_.U[i], colAt(wk_.r[i + s], c));
+      const Coupling& L = wk_.L[i];
+      const Matrix<T, kB, 2>& ri = wk_.r[i];
+      return wk_.P[i].solveGathered([&](int q) {
+        T yl = T(0);
+        GTO_UNROLL
+        for (int a = 0; a < kC; ++a) yl += L(q, a) * xl[kW + a];
+        T v = ri(q, c) - yl;
+        if (right) {
+          T u = T(0);
+          GTO_UNROLL
+          for (int a = 0; a < kC; ++a) u = q == kW + a ? yr[kW + a] : u;
+          v = v - u;
+        }
+        return v;
+      });
+    }
+  }
+
   /// Solves the factored block part for both columns of r in place.
   GTO_HD void solveBlocks() {
     int sTop = 1;
@@ -1109,18 +1144,18 @@ class DubinsBlockSolver : private DubinsPhiKeep<T, std::is_same<T, float>::value
         BVec y = BVec::zero();
         if (e >= s) {  // L_e P_o^-1 r_o, L_e = [0 | U_o]
           const int o = e - s;
-          y = y + couplingTimes(wk_.U[o], wk_.P[o].solve(colAt(wk_.r[o], c)));
+          y = y + couplingTimes(wk_.U[o], solveRhsColumn(wk_.P[o], wk_.r[o], c));
         }
         if (e + s <= positions()) {  // L_o^T P_o^-1 r_o
           const int o = e + s;
-          y = y + couplingTransposeTimes(wk_.L[o], wk_.P[o].solve(colAt(wk_.r[o], c)));
+          y = y + couplingTransposeTimes(wk_.L[o], solveRhsColumn(wk_.P[o], wk_.r[o], c));
         }
         GTO_UNROLL
         for (int i = 0; i < kB; ++i) wk_.r[e](i, c) -= y[i];
       });
     }
     ex_.forEach(2, [&](int c) {
-      const BVec x = wk_.P[0].solve(colAt(wk_.r[0], c));
+      const BVec x = solveRhsColumn(wk_.P[0], wk_.r[0], c);
       GTO_UNROLL
       for (int i = 0; i < kB; ++i) wk_.r[0](i, c) = x[i];
     });
@@ -1128,14 +1163,7 @@ class DubinsBlockSolver : private DubinsPhiKeep<T, std::is_same<T, float>::value
       const int nOdd = (positions() / s + 1) / 2;
       ex_.forEach(nOdd * 2, [&](int it) {
         const int i = s * (2 * (it / 2) + 1), c = it % 2;
-        BVec v = colAt(wk_.r[i], c);
-        const BVec xl = colAt(wk_.r[i - s], c);
-        v = v - couplingTimes(wk_.L[i], xl);
-        if (i + s <= positions()) {
-          const BVec xr = colAt(wk_.r[i + s], c);
-          v = v - couplingTransposeTimes(wk_.U[i], xr);
-        }
-        const BVec x = wk_.P[i].solve(v);
+        const BVec x = backSolveColumn(i, s, c);
         GTO_UNROLL
         for (int q = 0; q < kB; ++q) wk_.r[i](q, c) = x[q];
       });

@@ -58,7 +58,7 @@ class Lu : private detail::LuExtras<T, N, S> {
   static constexpr T kDefaultRelTol = T(N) * Epsilon<T>::value;
 
   /// Not factored: status() is kSingular until a factored Lu is assigned (arrays of them).
-  GTO_HD_INLINE Lu() : status_(std::uint8_t(FactorStatus::kSingular)) {
+  GTO_HD_INLINE Lu() : status_(std::uint8_t(FactorStatus::kSingular)), perm_(identityPerm()) {
     if constexpr (!kCompact) {
       this->pivotRatio_ = T(0);
       this->swapParity_ = false;
@@ -72,7 +72,10 @@ class Lu : private detail::LuExtras<T, N, S> {
   /// Saves a copy where the object lives in memory that is scarce (a kernel's shared memory).
   GTO_HD_INLINE Matrix<T, N, N>& storage() { return lu_; }
 
-  /// Factors what storage() holds, in place; same result as constructing from it.
+  /// Factors what storage() holds, in place; same result as constructing from it. With
+  /// kWarpSkip, device code skips the row swaps' selects for candidate rows that no thread of
+  /// the warp takes (a vote each; same result), for kernels that factor a block per thread.
+  template <bool kWarpSkip = false>
   GTO_HD_INLINE void factorInPlace(T relTol = kDefaultRelTol) {
     const Matrix<T, N, N>& a = lu_;
     // The pivot tolerance's scale, and a sum that is inf or NaN iff some entry is: a NaN
@@ -88,6 +91,7 @@ class Lu : private detail::LuExtras<T, N, S> {
     const bool finite = sumAbsA - sumAbsA == T(0);
     T minPivot = T(0), maxPivot = T(0);
     bool parity = false;
+    PermWord perm = identityPerm();
 
     GTO_FACTOR_UNROLL
     for (int k = 0; k < N; ++k) {
@@ -103,7 +107,7 @@ class Lu : private detail::LuExtras<T, N, S> {
       }
       pivots_[k] = Index(p);
       parity = parity != (p != k);
-      swapRows(lu_, k, p);  // whole rows, L's columns too, as getrf does
+      swapRows<N, kWarpSkip>(lu_, k, p);  // whole rows, L's columns too, as getrf does
       // Eliminate below the pivot. A zero pivot means the whole column below is zero too
       // (it is the largest), so a zero reciprocal makes this step the exact no-op it should
       // be instead of 0 * inf = NaN.
@@ -130,6 +134,18 @@ class Lu : private detail::LuExtras<T, N, S> {
       this->pivotRatio_ = maxPivot > T(0) ? minPivot / maxPivot : T(0);
       this->swapParity_ = parity;
     }
+    // The swaps composed, after the elimination (during it, the word would be one register
+    // more at the kernel's peak): fields k and p of a word, by shifts (a register array
+    // indexed by p would go to local memory on the GPU).
+    if constexpr (N <= kMaxPermN) {
+      GTO_FACTOR_UNROLL
+      for (int k = 0; k < N; ++k) {
+        const int p = pivots_[k];
+        const PermWord d = ((perm >> (4 * k)) ^ (perm >> (4 * p))) & PermWord(15);
+        perm ^= (d << (4 * k)) | (d << (4 * p));
+      }
+    }
+    perm_ = perm;
     status_ = std::uint8_t((finite && minPivot > relTol * maxAbsA) ? FactorStatus::kOk : FactorStatus::kSingular);
   }
 
@@ -147,6 +163,26 @@ class Lu : private detail::LuExtras<T, N, S> {
   GTO_HD_INLINE const Matrix<T, N, N>& packedLu() const { return lu_; }
   /// Row swapped with row k at step k (LAPACK's ipiv, zero-based): P is their product.
   GTO_HD_INLINE int pivot(int k) const { return pivots_[k]; }
+
+  /// Row i of P A is row perm(i) of A: the swaps of pivot() composed (N <= 16).
+  GTO_HD_INLINE int perm(int i) const {
+    static_assert(N <= kMaxPermN, "the composed permutation is kept for N <= 16");
+    return int((perm_ >> (4 * i)) & PermWord(15));
+  }
+
+  /// Solves A x = b for b given as b(i), i a runtime row index: b is read in pivot order
+  /// (b(perm(i))), so where it lies in addressable memory (a kernel's shared memory) no
+  /// register is permuted; solve() permutes by swaps, a select per candidate row on the
+  /// device. The same values reach the same arithmetic: the result is solve()'s, bit for bit.
+  template <typename B>
+  GTO_HD_INLINE Vector<T, N> solveGathered(const B& b) const {
+    Vector<T, N> x;
+    GTO_FACTOR_UNROLL
+    for (int i = 0; i < N; ++i) x[i] = b(perm(i));
+    detail::forwardSubstitute(lu_, static_cast<const T*>(nullptr), x);
+    detail::backSubstitute(lu_, invDiagOrNull(), x);
+    return x;
+  }
 
   /// Solves A X = B for X (B: N x C, each column a right-hand side).
   template <int C>
@@ -176,12 +212,16 @@ class Lu : private detail::LuExtras<T, N, S> {
   /// Swaps rows k and p >= k of m; p is a runtime value. In device code k is a constant
   /// (the caller's loop is unrolled) and the swap is a select over every candidate row
   /// i > k, so no index is a runtime value and m stays in registers; the host swaps directly.
-  template <int C>
+  template <int C, bool kWarpSkip = false>
   GTO_HD_INLINE static void swapRows(Matrix<T, N, C>& m, int k, int p) {
 #if defined(__CUDA_ARCH__)
     GTO_UNROLL
     for (int i = k + 1; i < N; ++i) {
       const bool take = (i == p);
+      // kWarpSkip: a candidate row that no thread of the warp takes is skipped (a vote and a
+      // uniform branch instead of 2 C selects). Threads that are not converged vote apart,
+      // each group on its own rows, which is as correct.
+      if (kWarpSkip && !__any_sync(__activemask(), take)) continue;
       GTO_UNROLL
       for (int j = 0; j < C; ++j) {
         const T rowK = m(k, j);
@@ -204,6 +244,16 @@ class Lu : private detail::LuExtras<T, N, S> {
 
   /// A row index; one byte where N allows (arrays of these live in a kernel's shared memory).
   using Index = std::conditional_t<(N <= 127), std::int8_t, int>;
+  /// Largest N whose composed permutation is kept: 4 bits a row in 64 bits.
+  static constexpr int kMaxPermN = 16;
+  /// The composed permutation, row i's source in bits 4 i .. 4 i + 3.
+  using PermWord = std::conditional_t<(N <= 8), std::uint32_t, std::uint64_t>;
+  /// The identity permutation as a PermWord (rows past kMaxPermN are not kept).
+  GTO_HD_INLINE static constexpr PermWord identityPerm() {
+    PermWord w = 0;
+    for (int i = 0; i < N && i < kMaxPermN; ++i) w |= PermWord(i) << (4 * i);
+    return w;
+  }
 
   /// The stored reciprocals of a full factor (null for a compact one: they are on the diagonal).
   GTO_HD_INLINE const T* invDiagOrNull() const {
@@ -217,6 +267,7 @@ class Lu : private detail::LuExtras<T, N, S> {
   Matrix<T, N, N> lu_;   ///< L below the diagonal, U on and above (compact: 1 / u_kk on it).
   Index pivots_[N];      ///< LAPACK-style ipiv: step k swapped rows k and pivots_[k].
   std::uint8_t status_;  ///< a FactorStatus
+  PermWord perm_;        ///< the swaps composed (perm()), for solveGathered()
 };
 
 }  // namespace gto
