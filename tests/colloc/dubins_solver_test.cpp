@@ -392,10 +392,12 @@ TEST(DubinsSolver, DubinsWarmStartAloneFindsTheMultiStartOptimum) {
   EXPECT_LT(5 * warmIters, multiIters);  // measured: about 8x fewer
 }
 
-// A stalled line search at the optimum is Ipopt's "acceptable level", not a failure: this pair
-// (from solve_edges' seeded set) stops at N = 200 with a relative step of 7e-12 and a dual
-// residual of 1e-7 (tol 1e-9, dualTol 1e-6) at the seven starts' cost. Before the acceptable
-// rule it was kNumericalFailure ("line search failed").
+// A stalled line search at the optimum is Ipopt's "acceptable level", not a failure. This pair
+// (from solve_edges' seeded set) at N = 200 in double, with tol = dualTol = 1e-14: the line
+// search stalls at a primal residual of 1.5e-15 and a dual one of 3.2e-14 (overall 3.2e-14,
+// within 1000 tol; measured on the CPU, ca073d2's solves stalled at the default tolerances
+// already, with a dual residual of 1e-7), at the cost of the default tolerances' solve to 2e-9.
+// Without the acceptable rule it was kNumericalFailure ("line search failed").
 TEST(DubinsSolver, StalledLineSearchAtTheOptimumIsAcceptable) {
   gto::EdgeQuery q;
   q.start = {3.035188, -6.322399, -0.780773};
@@ -407,15 +409,18 @@ TEST(DubinsSolver, StalledLineSearchAtTheOptimumIsAcceptable) {
   gto::CpuSerialBackend be;
   const auto multi = be.solve(std::vector<gto::EdgeQuery>{q}, cars, opt);
   opt.starts = 0;
+  opt.tol = 1e-14;
+  opt.dualTol = 1e-14;
   const auto warm = be.solve(std::vector<gto::EdgeQuery>{q}, cars, opt);
   ASSERT_EQ(multi[0].status, EdgeStatus::kConverged);
   ASSERT_EQ(warm[0].status, EdgeStatus::kConverged) << warm[0].message;
-  EXPECT_NEAR(warm[0].cost, multi[0].cost, 1e-9 * multi[0].cost);
-  EXPECT_LE(warm[0].maxDefect, 1e-9);
+  EXPECT_NEAR(warm[0].cost, multi[0].cost, 1e-8 * multi[0].cost);
+  EXPECT_LE(warm[0].maxDefect, 1e-12);
   // The rule never turns a poor point into a success: with a tolerance the iterate cannot
-  // meet even at 1000 tol, the same stall stays a failure.
-  opt.tol = 1e-14;
-  opt.dualTol = 1e-14;
+  // meet even at 1000 tol (1e-14 overall, against the 3.2e-14 it stalls at), the same stall
+  // stays a failure.
+  opt.tol = 1e-17;
+  opt.dualTol = 1e-17;
   const auto strict = be.solve(std::vector<gto::EdgeQuery>{q}, cars, opt);
   EXPECT_NE(strict[0].status, EdgeStatus::kConverged);
 }

@@ -1099,16 +1099,17 @@ class DubinsBlockSolver : private DubinsPhiKeep<T, std::is_same<T, float>::value
     return ok0 > T(0);
   }
 
-  /// The back substitution's solve at odd position i of stride s, column c:
-  /// P_i^-1 (r_i - L_i x_{i-s} - U_i^T x_{i+s}), the x's already in r.
+  /// The back substitution at odd position i of stride s, column c: r_i holds
+  /// z_i = P_i^-1 r_i (the forward pass's), so x_i = z_i - P_i^-1 (L_i x_{i-s} + U_i^T x_{i+s}),
+  /// the x's of the kept neighbours already in r.
   GTO_HD_INLINE BVec backSolveColumn(int i, int s, int c) const {
     const BVec xl = colAt(wk_.r[i - s], c);
     const bool right = i + s <= positions();
+    BVec w;
     if constexpr (!kLeanSwaps) {
-      BVec v = colAt(wk_.r[i], c);
-      v = v - couplingTimes(wk_.L[i], xl);
-      if (right) v = v - couplingTransposeTimes(wk_.U[i], colAt(wk_.r[i + s], c));
-      return wk_.P[i].solve(v);
+      w = couplingTimes(wk_.L[i], xl);
+      if (right) w = w + couplingTransposeTimes(wk_.U[i], colAt(wk_.r[i + s], c));
+      w = wk_.P[i].solve(w);
     } else {
       // The right-hand side's rows formed in P_i's pivot order (row q of L_i read from
       // memory, U_i^T x_r's knot rows computed and picked by selects), by the operations
@@ -1116,40 +1117,43 @@ class DubinsBlockSolver : private DubinsPhiKeep<T, std::is_same<T, float>::value
       BVec yr = BVec::zero();
       if (right) yr = couplingTransposeTimes(wk_.U[i], colAt(wk_.r[i + s], c));
       const Coupling& L = wk_.L[i];
-      const Matrix<T, kB, 2>& ri = wk_.r[i];
-      return wk_.P[i].solveGathered([&](int q) {
+      w = wk_.P[i].solveGathered([&](int q) {
         T yl = T(0);
         GTO_UNROLL
         for (int a = 0; a < kC; ++a) yl += L(q, a) * xl[kW + a];
-        T v = ri(q, c) - yl;
         if (right) {
           T u = T(0);
           GTO_UNROLL
           for (int a = 0; a < kC; ++a) u = q == kW + a ? yr[kW + a] : u;
-          v = v - u;
+          yl = yl + u;
         }
-        return v;
+        return yl;
       });
     }
+    return colAt(wk_.r[i], c) - w;
   }
 
-  /// Solves the factored block part for both columns of r in place.
+  /// Solves the factored block part for both columns of r in place. Forward: at each level,
+  /// every odd block's r_o becomes z_o = P_o^-1 r_o, once (both kept neighbours need it:
+  /// solved by each, it was twice), and the kept blocks take their neighbours' z's through
+  /// the couplings; back: x_o = z_o - P_o^-1 (couplings times the kept neighbours' x).
   GTO_HD void solveBlocks() {
     int sTop = 1;
     for (int s = 1; s <= positions(); s *= 2) {
       sTop = s;
+      const int nOdd = (positions() / s + 1) / 2;
+      ex_.forEach(nOdd * 2, [&](int it) {
+        const int o = s * (2 * (it / 2) + 1), c = it % 2;
+        const BVec z = solveRhsColumn(wk_.P[o], wk_.r[o], c);
+        GTO_UNROLL
+        for (int i = 0; i < kB; ++i) wk_.r[o](i, c) = z[i];
+      });
       const int nKept = positions() / (2 * s) + 1;
       ex_.forEach(nKept * 2, [&](int it) {
         const int e = 2 * s * (it / 2), c = it % 2;
         BVec y = BVec::zero();
-        if (e >= s) {  // L_e P_o^-1 r_o, L_e = [0 | U_o]
-          const int o = e - s;
-          y = y + couplingTimes(wk_.U[o], solveRhsColumn(wk_.P[o], wk_.r[o], c));
-        }
-        if (e + s <= positions()) {  // L_o^T P_o^-1 r_o
-          const int o = e + s;
-          y = y + couplingTransposeTimes(wk_.L[o], solveRhsColumn(wk_.P[o], wk_.r[o], c));
-        }
+        if (e >= s) y = y + couplingTimes(wk_.U[e - s], colAt(wk_.r[e - s], c));  // L_e z_o, L_e = [0 | U_o]
+        if (e + s <= positions()) y = y + couplingTransposeTimes(wk_.L[e + s], colAt(wk_.r[e + s], c));  // L_o^T z_o
         GTO_UNROLL
         for (int i = 0; i < kB; ++i) wk_.r[e](i, c) -= y[i];
       });
