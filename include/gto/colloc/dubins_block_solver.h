@@ -968,18 +968,26 @@ class DubinsBlockSolver : private DubinsPhiKeep<T, std::is_same<T, float>::value
 
   /// Offset of the coupling columns (the knot variables) inside a block.
   static constexpr int kW = kB - kC;
-  /// Float's kernel skips the factor's untaken row swaps by warp votes and forms the back
-  /// substitution's right-hand sides in pivot order (the same bits either way). Double's
-  /// kernel, at 254 registers, would spill with either (a 32-byte stack frame, ptxas sm_90).
-  static constexpr bool kLeanSwaps = Work::kCompact;
 
-  /// P^-1 times column c of a coupling M (read in P's pivot order, see Lu::solveGathered).
-  GTO_HD_INLINE static BVec solveCouplingColumn(const Factor& P, const Coupling& M, int c) {
-    return P.solveGathered([&](int i) { return M(i, c); });
+  /// P^-1 b for b(i) a block vector's entries, read at constant indices and permuted by
+  /// Lu::solve's swaps (selects on the device). Reading b in pivot order instead
+  /// (Lu::solveGathered, c7311c4), with the factor's untaken swaps skipped by warp votes,
+  /// ran 11.7% fewer instructions but a 3.5-6% slower kernel on an H100 (N = 32 float, 10^5
+  /// edges in one launch): the gathers' loads wait on the permutation's, the selects do not.
+  template <typename G>
+  GTO_HD_INLINE static BVec solveWith(const Factor& P, const G& b) {
+    BVec v;
+    GTO_UNROLL
+    for (int i = 0; i < kB; ++i) v[i] = b(i);
+    return P.solve(v);
   }
-  /// P^-1 times column c of a right-hand side block (read in P's pivot order).
+  /// P^-1 times column c of a coupling M.
+  GTO_HD_INLINE static BVec solveCouplingColumn(const Factor& P, const Coupling& M, int c) {
+    return solveWith(P, [&](int i) { return M(i, c); });
+  }
+  /// P^-1 times column c of a right-hand side block.
   GTO_HD_INLINE static BVec solveRhsColumn(const Factor& P, const Matrix<T, kB, 2>& r, int c) {
-    return P.solveGathered([&](int i) { return r(i, c); });
+    return solveWith(P, [&](int i) { return r(i, c); });
   }
   /// Column c of an eliminated block's b = P^-1 Lc, as a block vector.
   GTO_HD_INLINE static BVec elimColumn(const DubinsElimScratch<T>& es, int c) {
@@ -1017,7 +1025,7 @@ class DubinsBlockSolver : private DubinsPhiKeep<T, std::is_same<T, float>::value
   GTO_HD_INLINE static bool factorBlock(Factor& P) {
     Factor f;
     f.storage() = P.storage();
-    f.template factorInPlace<kLeanSwaps>(kPivotTol);
+    f.factorInPlace(kPivotTol);
     P = f;
     return f.ok();
   }
@@ -1046,7 +1054,7 @@ class DubinsBlockSolver : private DubinsPhiKeep<T, std::is_same<T, float>::value
           GTO_UNROLL
           for (int r = 0; r < kB; ++r) wk_.U[odd](r, c) = odd + s <= positions() ? wk_.L[odd + s](r, c) : T(0);
           // The unit vector e_{kW + c}, read in pivot order.
-          const BVec x = P.solveGathered([&](int i) { return i == kW + c ? T(1) : T(0); });
+          const BVec x = solveWith(P, [&](int i) { return i == kW + c ? T(1) : T(0); });
           GTO_UNROLL
           for (int r = 0; r < kC; ++r) es.g(r, c) = x[kW + r];
         } else {
@@ -1105,31 +1113,9 @@ class DubinsBlockSolver : private DubinsPhiKeep<T, std::is_same<T, float>::value
   GTO_HD_INLINE BVec backSolveColumn(int i, int s, int c) const {
     const BVec xl = colAt(wk_.r[i - s], c);
     const bool right = i + s <= positions();
-    BVec w;
-    if constexpr (!kLeanSwaps) {
-      w = couplingTimes(wk_.L[i], xl);
-      if (right) w = w + couplingTransposeTimes(wk_.U[i], colAt(wk_.r[i + s], c));
-      w = wk_.P[i].solve(w);
-    } else {
-      // The right-hand side's rows formed in P_i's pivot order (row q of L_i read from
-      // memory, U_i^T x_r's knot rows computed and picked by selects), by the operations
-      // of the branch above in the same order: the same bits.
-      BVec yr = BVec::zero();
-      if (right) yr = couplingTransposeTimes(wk_.U[i], colAt(wk_.r[i + s], c));
-      const Coupling& L = wk_.L[i];
-      w = wk_.P[i].solveGathered([&](int q) {
-        T yl = T(0);
-        GTO_UNROLL
-        for (int a = 0; a < kC; ++a) yl += L(q, a) * xl[kW + a];
-        if (right) {
-          T u = T(0);
-          GTO_UNROLL
-          for (int a = 0; a < kC; ++a) u = q == kW + a ? yr[kW + a] : u;
-          yl = yl + u;
-        }
-        return yl;
-      });
-    }
+    BVec w = couplingTimes(wk_.L[i], xl);
+    if (right) w = w + couplingTransposeTimes(wk_.U[i], colAt(wk_.r[i + s], c));
+    w = wk_.P[i].solve(w);
     return colAt(wk_.r[i], c) - w;
   }
 

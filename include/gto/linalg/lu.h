@@ -72,10 +72,7 @@ class Lu : private detail::LuExtras<T, N, S> {
   /// Saves a copy where the object lives in memory that is scarce (a kernel's shared memory).
   GTO_HD_INLINE Matrix<T, N, N>& storage() { return lu_; }
 
-  /// Factors what storage() holds, in place; same result as constructing from it. With
-  /// kWarpSkip, device code skips the row swaps' selects for candidate rows that no thread of
-  /// the warp takes (a vote each; same result), for kernels that factor a block per thread.
-  template <bool kWarpSkip = false>
+  /// Factors what storage() holds, in place; same result as constructing from it.
   GTO_HD_INLINE void factorInPlace(T relTol = kDefaultRelTol) {
     const Matrix<T, N, N>& a = lu_;
     // The pivot tolerance's scale, and a sum that is inf or NaN iff some entry is: a NaN
@@ -107,7 +104,7 @@ class Lu : private detail::LuExtras<T, N, S> {
       }
       pivots_[k] = Index(p);
       parity = parity != (p != k);
-      swapRows<N, kWarpSkip>(lu_, k, p);  // whole rows, L's columns too, as getrf does
+      swapRows(lu_, k, p);  // whole rows, L's columns too, as getrf does
       // Eliminate below the pivot. A zero pivot means the whole column below is zero too
       // (it is the largest), so a zero reciprocal makes this step the exact no-op it should
       // be instead of 0 * inf = NaN.
@@ -212,16 +209,12 @@ class Lu : private detail::LuExtras<T, N, S> {
   /// Swaps rows k and p >= k of m; p is a runtime value. In device code k is a constant
   /// (the caller's loop is unrolled) and the swap is a select over every candidate row
   /// i > k, so no index is a runtime value and m stays in registers; the host swaps directly.
-  template <int C, bool kWarpSkip = false>
+  template <int C>
   GTO_HD_INLINE static void swapRows(Matrix<T, N, C>& m, int k, int p) {
 #if defined(__CUDA_ARCH__)
     GTO_UNROLL
     for (int i = k + 1; i < N; ++i) {
       const bool take = (i == p);
-      // kWarpSkip: a candidate row that no thread of the warp takes is skipped (a vote and a
-      // uniform branch instead of 2 C selects). Threads that are not converged vote apart,
-      // each group on its own rows, which is as correct.
-      if (kWarpSkip && !__any_sync(__activemask(), take)) continue;
       GTO_UNROLL
       for (int j = 0; j < C; ++j) {
         const T rowK = m(k, j);
