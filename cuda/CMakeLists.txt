@@ -20,6 +20,13 @@ target_link_libraries(gputrajopt_cuda
 set_source_files_properties(dubins_kernel.cu PROPERTIES COMPILE_OPTIONS "-fmad=false;-lineinfo")
 # The clearance kernel likewise: its bounds equal the host check's bit for bit.
 set_source_files_properties(clearance_kernel.cu PROPERTIES COMPILE_OPTIONS "-fmad=false;-lineinfo")
+# A profiling build (off by default): the solver kernel charges each block's clock cycles to
+# the source line of each phase (block_exec_cuda.cuh); GTO_PHASE_PROFILE_OUT=FILE names the
+# dump, scripts/phase_profile.py reads it. The kernel's registers change: no timing runs.
+option(GTO_PHASE_PROFILE "Per-phase clock profile of the solver kernel (slower; profiling only)" OFF)
+if(GTO_PHASE_PROFILE)
+  target_compile_definitions(gputrajopt_cuda PRIVATE GTO_PHASE_PROFILE=1)
+endif()
 # Tools that link the library can offer the "cuda" backend.
 target_compile_definitions(gputrajopt_cuda INTERFACE GTO_HAVE_CUDA_BACKEND=1)
 # Eigen::Matrix3f in device code (the Eigen reduction variant) needs relaxed constexpr; #20012

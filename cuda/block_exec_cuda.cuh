@@ -11,10 +11,50 @@
 
 namespace gto {
 
+#if defined(GTO_PHASE_PROFILE)
+/// Sites (source lines) the phase profile tells apart; a line past the last is charged to it.
+constexpr int kPhaseProfileSites = 2048;
+/// The phase profile of every block since the program started: clock cycles charged to each
+/// site, and the phases that ended there. One copy a translation unit (no -rdc).
+struct PhaseProfile {
+  unsigned long long cycles[kPhaseProfileSites];  ///< summed over blocks
+  unsigned long long phases[kPhaseProfileSites];  ///< phases ended at the site
+};
+/// The counters, zero at module load.
+__device__ PhaseProfile gtoPhaseProfile;
+#endif
+
 /// Block-level phases on the GPU; every thread of the block must make the same calls.
 /// Host-side bodies are empty: the type is only used in kernels (its methods are
 /// __host__ __device__ so that host passes over the solver templates compile).
 struct CudaBlockExec {
+#if defined(GTO_PHASE_PROFILE)
+  /// Starts the block's clock: the first phase is charged from here.
+  GTO_HD_INLINE CudaBlockExec() { last_ = now(); }
+  /// The SM's clock (0 on the host).
+  GTO_HD_INLINE static long long now() {
+#if defined(__CUDA_ARCH__)
+    return clock64();
+#else
+    return 0;
+#endif
+  }
+  /// Thread 0 charges the cycles since the last phase ended (its barrier) to site.
+  GTO_HD_INLINE void charge(int site) const {
+#if defined(__CUDA_ARCH__)
+    if (threadIdx.x == 0) {
+      const long long t = clock64();
+      const int s = site < kPhaseProfileSites ? site : kPhaseProfileSites - 1;
+      atomicAdd(&gtoPhaseProfile.cycles[s], static_cast<unsigned long long>(t - last_));
+      atomicAdd(&gtoPhaseProfile.phases[s], 1ull);
+      last_ = t;
+    }
+#else
+    (void)site;
+#endif
+  }
+  mutable long long last_;  ///< thread 0's clock at the last phase's end
+#endif
   /// blockDim.x.
   GTO_HD_INLINE int threads() const {
 #if defined(__CUDA_ARCH__)
@@ -25,10 +65,13 @@ struct CudaBlockExec {
   }
   /// f(k) for k = threadIdx.x, + blockDim.x, ... < count; then a barrier.
   template <typename F>
-  GTO_HD_INLINE void forEach(int count, F&& f) const {
+  GTO_HD_INLINE void forEach(int count, F&& f GTO_PHASE_SITE_PARAM) const {
 #if defined(__CUDA_ARCH__)
     for (int k = int(threadIdx.x); k < count; k += int(blockDim.x)) f(k);
     __syncthreads();
+#if defined(GTO_PHASE_PROFILE)
+    charge(site);
+#endif
 #else
     (void)count;
     (void)f;
@@ -41,7 +84,7 @@ struct CudaBlockExec {
   /// items may have written what the next phase reads).
   template <typename T, int W, typename Item, typename Comb>
   GTO_HD_INLINE Vector<T, W> reduce(int count, const Vector<T, W>& init, T* partial, Item&& item,
-                                    Comb&& comb) const {
+                                    Comb&& comb GTO_PHASE_SITE_PARAM) const {
 #if defined(__CUDA_ARCH__)
     const int t = int(threadIdx.x), threads = int(blockDim.x);
     Vector<T, W> acc = init;
@@ -67,6 +110,9 @@ struct CudaBlockExec {
     GTO_UNROLL
     for (int i = 0; i < W; ++i) acc[i] = __shfl_sync(mask, acc[i], 0);
     __syncthreads();  // the next phase may read what the items wrote, or reuse partial
+#if defined(GTO_PHASE_PROFILE)
+    charge(site);
+#endif
     return acc;
 #else
     (void)count;
@@ -102,11 +148,14 @@ struct CudaBlockExec {
   /// f on thread 0, between two barriers: f may overwrite what the other threads read
   /// since the last phase (found by racecheck: the line-search filter, shifted when full).
   template <typename F>
-  GTO_HD_INLINE void single(F&& f) const {
+  GTO_HD_INLINE void single(F&& f GTO_PHASE_SITE_PARAM) const {
 #if defined(__CUDA_ARCH__)
     __syncthreads();
     if (threadIdx.x == 0) f();
     __syncthreads();
+#if defined(GTO_PHASE_PROFILE)
+    charge(site);
+#endif
 #else
     (void)f;
 #endif

@@ -3,6 +3,8 @@
 // double here only.
 #include "cuda/dubins_kernel.h"
 
+#include <cstdio>
+#include <cstdlib>
 #include <mutex>
 #include <type_traits>
 
@@ -120,6 +122,24 @@ void setKernelMemoryFor(const DubinsKernelShape& s) {
                                       s.shared ? int(cudaSharedmemCarveoutDefault) : int(cudaSharedmemCarveoutMaxL1)));
 }
 
+#if defined(GTO_PHASE_PROFILE)
+/// The phase profile so far (every launch's blocks, since the program started) into the file
+/// GTO_PHASE_PROFILE_OUT names, rewritten after each launch: "site cycles phases" a line, for
+/// scripts/phase_profile.py. The launch is waited for, so a profiled run is no timing run.
+void writePhaseProfile(cudaStream_t stream) {
+  const char* path = std::getenv("GTO_PHASE_PROFILE_OUT");
+  if (path == nullptr) return;
+  GTO_CUDA_CHECK(cudaStreamSynchronize(stream));
+  static PhaseProfile prof;
+  GTO_CUDA_CHECK(cudaMemcpyFromSymbol(&prof, gtoPhaseProfile, sizeof(prof)));
+  std::FILE* f = std::fopen(path, "w");
+  if (f == nullptr) return;
+  for (int s = 0; s < kPhaseProfileSites; ++s)
+    if (prof.phases[s] != 0) std::fprintf(f, "%d %llu %llu\n", s, prof.cycles[s], prof.phases[s]);
+  std::fclose(f);
+}
+#endif
+
 }  // namespace
 
 template <typename T>
@@ -163,6 +183,9 @@ void launchDubinsKernel(const DubinsKernelArgs<T>& a, const DubinsKernelShape& s
   setKernelMemoryFor<T>(shape);
   kernelFor<T>(shape.shared)<<<grid, shape.threads, shape.shared ? shape.workBytes : 0, stream>>>(a);
   GTO_CUDA_CHECK(cudaGetLastError());
+#if defined(GTO_PHASE_PROFILE)
+  writePhaseProfile(stream);
+#endif
 }
 
 template <typename T>

@@ -26,6 +26,18 @@
 #include "gto/config.h"
 #include "gto/linalg/core.h"
 
+/// GTO_PHASE_PROFILE (CMake option of the same name, the CUDA library only): every phase
+/// takes its caller's source line as its site, and the CUDA runner charges each block's
+/// clock cycles from one phase's end to the next's to that site (cuda/block_exec_cuda.cuh).
+/// The solver's wrappers of reduce() pass their own callers' lines on. Off: no parameter.
+#if defined(GTO_PHASE_PROFILE)
+#define GTO_PHASE_SITE_PARAM , [[maybe_unused]] int site = __builtin_LINE()
+#define GTO_PHASE_SITE_ARG , site
+#else
+#define GTO_PHASE_SITE_PARAM
+#define GTO_PHASE_SITE_ARG
+#endif
+
 namespace gto {
 
 /// Runs a block's phases on one CPU thread: phase k for threads 0..T-1, then phase k+1.
@@ -41,7 +53,7 @@ class CpuBlockExec {
   int threads() const { return threads_; }
   /// f(k) for every k < count, in the kernel's thread-major order.
   template <typename F>
-  void forEach(int count, F&& f) const {
+  void forEach(int count, F&& f GTO_PHASE_SITE_PARAM) const {
     for (int i = 0; i < threads_; ++i) {
       const int t = reversed_ ? threads_ - 1 - i : i;
       for (int k = t; k < count; k += threads_) f(k);
@@ -53,7 +65,7 @@ class CpuBlockExec {
   /// need not hold threads() * W scalars that only the CPU would use.
   template <typename T, int W, typename Item, typename Comb>
   Vector<T, W> reduce(int count, const Vector<T, W>& init, T* /*kernel workspace*/, Item&& item,
-                      Comb&& comb) const {
+                      Comb&& comb GTO_PHASE_SITE_PARAM) const {
     const std::size_t bytes = std::size_t(threads_) * W * sizeof(T);
     if (scratch_.size() * sizeof(Chunk) < bytes) scratch_.resize(bytes / sizeof(Chunk) + 1);
     T* partial = reinterpret_cast<T*>(scratch_.data());
@@ -67,7 +79,7 @@ class CpuBlockExec {
   }
   /// f once.
   template <typename F>
-  void single(F&& f) const {
+  void single(F&& f GTO_PHASE_SITE_PARAM) const {
     f();
   }
 

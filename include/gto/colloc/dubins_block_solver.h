@@ -604,21 +604,25 @@ class DubinsBlockSolver : private DubinsPhiKeep<T, std::is_same<T, float>::value
   }
 
   template <int W, typename Item>
-  GTO_HD_INLINE Vector<T, W> sum(int count, Item&& item) const {
-    return ex_.reduce(count, Vector<T, W>::zero(), wk_.partial, item, [](Vector<T, W>& a, const Vector<T, W>& v) {
-      GTO_UNROLL
-      for (int i = 0; i < W; ++i) a[i] += v[i];
-    });
+  GTO_HD_INLINE Vector<T, W> sum(int count, Item&& item GTO_PHASE_SITE_PARAM) const {
+    return ex_.reduce(
+        count, Vector<T, W>::zero(), wk_.partial, item,
+        [](Vector<T, W>& a, const Vector<T, W>& v) {
+          GTO_UNROLL
+          for (int i = 0; i < W; ++i) a[i] += v[i];
+        } GTO_PHASE_SITE_ARG);
   }
   template <typename Item>
-  GTO_HD_INLINE T maxOf(int count, Item&& item) const {
-    return ex_.reduce(count, Vector<T, 1>(T(0)), wk_.partial, item,
-                      [](Vector<T, 1>& a, const Vector<T, 1>& v) { a[0] = gto::max(a[0], v[0]); })[0];
+  GTO_HD_INLINE T maxOf(int count, Item&& item GTO_PHASE_SITE_PARAM) const {
+    return ex_.reduce(
+        count, Vector<T, 1>(T(0)), wk_.partial, item,
+        [](Vector<T, 1>& a, const Vector<T, 1>& v) { a[0] = gto::max(a[0], v[0]); } GTO_PHASE_SITE_ARG)[0];
   }
   template <typename Item>
-  GTO_HD_INLINE T minOf(int count, T init, Item&& item) const {
-    return ex_.reduce(count, Vector<T, 1>(init), wk_.partial, item,
-                      [](Vector<T, 1>& a, const Vector<T, 1>& v) { a[0] = gto::min(a[0], v[0]); })[0];
+  GTO_HD_INLINE T minOf(int count, T init, Item&& item GTO_PHASE_SITE_PARAM) const {
+    return ex_.reduce(
+        count, Vector<T, 1>(init), wk_.partial, item,
+        [](Vector<T, 1>& a, const Vector<T, 1>& v) { a[0] = gto::min(a[0], v[0]); } GTO_PHASE_SITE_ARG)[0];
   }
 
   GTO_HD void initialize() {
@@ -970,10 +974,11 @@ class DubinsBlockSolver : private DubinsPhiKeep<T, std::is_same<T, float>::value
   static constexpr int kW = kB - kC;
 
   /// P^-1 b for b(i) a block vector's entries, read at constant indices and permuted by
-  /// Lu::solve's swaps (selects on the device). Reading b in pivot order instead
-  /// (Lu::solveGathered, c7311c4), with the factor's untaken swaps skipped by warp votes,
-  /// ran 11.7% fewer instructions but a 3.5-6% slower kernel on an H100 (N = 32 float, 10^5
-  /// edges in one launch): the gathers' loads wait on the permutation's, the selects do not.
+  /// Lu::solve's swaps (selects on the device). Reading b in pivot order instead, through a
+  /// composed permutation kept with each factor, with the factor's untaken swaps skipped by
+  /// warp votes (c7311c4, removed since), ran 11.7% fewer instructions but a 3.5-6% slower
+  /// kernel on an H100 (N = 32 float, 10^5 edges in one launch): the gathers' loads wait on
+  /// the permutation's, the selects do not.
   template <typename G>
   GTO_HD_INLINE static BVec solveWith(const Factor& P, const G& b) {
     BVec v;
@@ -1053,7 +1058,7 @@ class DubinsBlockSolver : private DubinsPhiKeep<T, std::is_same<T, float>::value
           const int odd = s * (2 * m + 1);
           GTO_UNROLL
           for (int r = 0; r < kB; ++r) wk_.U[odd](r, c) = odd + s <= positions() ? wk_.L[odd + s](r, c) : T(0);
-          // The unit vector e_{kW + c}, read in pivot order.
+          // Column c of (P_o^-1)_SS: P_o^-1 times the unit vector e_{kW + c}.
           const BVec x = solveWith(P, [&](int i) { return i == kW + c ? T(1) : T(0); });
           GTO_UNROLL
           for (int r = 0; r < kC; ++r) es.g(r, c) = x[kW + r];

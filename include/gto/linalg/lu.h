@@ -260,7 +260,10 @@ class Lu : private detail::LuExtras<T, N, S> {
   Matrix<T, N, N> lu_;   ///< L below the diagonal, U on and above (compact: 1 / u_kk on it).
   Index pivots_[N];      ///< LAPACK-style ipiv: step k swapped rows k and pivots_[k].
   std::uint8_t status_;  ///< a FactorStatus
-  PermWord perm_;        ///< the swaps composed (perm()), for solveGathered()
+  /// The swaps composed (perm()), for solveGathered(). The Dubins kernel reads neither, but
+  /// without this member its float kernel ran 6% slower on an H200 (59.75 / 59.23 ms against
+  /// 56.06 / 56.39 for 10^5 edges at N = 32, the same bits; ptxas scheduled it differently).
+  PermWord perm_;
 };
 
 }  // namespace gto
