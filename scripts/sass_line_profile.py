@@ -6,7 +6,9 @@ Why: `ncu --page source --print-source cuda` exports only the kernel's own .cu f
 of the solver kernel's instructions come from inlined headers (lu.h, dubins_block_solver.h).
 The device machine has no nvdisasm; this machine's readelf decodes the cubin's .debug_line.
 
-usage:
+usage (static code size, no device run: SASS bytes per source line and file of one kernel):
+  scripts/sass_line_profile.py --size kernel.cubin SECTION_SUBSTRING [TOP]
+usage (executed instructions):
   # on the device (see scripts/device_steps_session13.txt, step ncu):
   #   ncu ... --section SourceCounters -o rep APP && ncu -i rep.ncu-rep --page source --csv --print-source sass > sass.csv
   # here, the same kernel file with the build's flags and -cubin (see /tmp/exp/kp.sh in the notes):
@@ -54,7 +56,52 @@ def line_sequences(cubin):
     return seqs
 
 
+def source_text(path, line):
+    """Line `line` of file `path`, stripped ("" where it cannot be read)."""
+    try:
+        return open(path).read().splitlines()[line - 1].strip()
+    except (OSError, IndexError):
+        return ""
+
+
+def kernel_sequence(cubin, want):
+    """The .text section matching want, its size, and its line sequence sorted by address."""
+    secs = sections(cubin)
+    idx = [i for i, (name, _) in enumerate(secs) if want in name]
+    if len(idx) != 1:
+        sys.exit("need exactly one .text section matching %r, found %d" % (want, len(idx)))
+    size = secs[idx[0]][1]
+    # Sequences come in the order of the .text sections; pick the one whose extent fits.
+    seqs = [s for s in line_sequences(cubin) if s]
+    cands = [s for s in seqs if max(a for a, _, _ in s) < size and max(a for a, _, _ in s) >= size - 4096]
+    if len(cands) != 1:
+        sys.exit("cannot tell the kernel's line sequence apart (%d candidates)" % len(cands))
+    return size, sorted(cands[0], key=lambda x: x[0])
+
+
+def code_size(cubin, want, top):
+    """Why: the solver kernel waits on instruction fetch (ncu's no_instruction stall), so
+    which inlined code takes the bytes matters; the line table tells it without a device."""
+    size, seq = kernel_sequence(cubin, want)
+    by_line, by_file = collections.Counter(), collections.Counter()
+    for i, (a, f, l) in enumerate(seq):
+        n = (seq[i + 1][0] if i + 1 < len(seq) else size) - a
+        by_line[(f, l)] += n
+        by_file[f] += n
+    print("%d bytes of SASS (%d instructions)" % (size, size // 16))
+    print("\n| file | bytes | share |\n|---|---:|---:|")
+    for f, n in by_file.most_common():
+        print("| %s | %d | %.1f%% |" % (f.split("/")[-1], n, 100.0 * n / size))
+    print("\n| line | bytes | share | source |\n|---|---:|---:|---|")
+    for (f, l), n in by_line.most_common(top):
+        src = source_text(f, l)
+        print("| %s:%d | %d | %.1f%% | `%s` |" % (f.split("/")[-1], l, n, 100.0 * n / size, src[:70]))
+
+
 def main():
+    if sys.argv[1] == "--size":
+        code_size(sys.argv[2], sys.argv[3], int(sys.argv[4]) if len(sys.argv) > 4 else 40)
+        return
     csv_path, cubin, want = sys.argv[1], sys.argv[2], sys.argv[3]
     top = int(sys.argv[4]) if len(sys.argv) > 4 else 40
     rows = list(csv.reader(open(csv_path)))
@@ -62,19 +109,9 @@ def main():
     data = [r for r in rows[2:] if len(r) > 2]
     iE = hdr.index("Instructions Executed")
     iS = hdr.index("Warp Stall Sampling (All Samples)")
-    secs = sections(cubin)
-    idx = [i for i, (name, _) in enumerate(secs) if want in name]
-    if len(idx) != 1:
-        sys.exit("need exactly one .text section matching %r, found %d" % (want, len(idx)))
-    size = secs[idx[0]][1]
+    size, seq = kernel_sequence(cubin, want)
     if size != 16 * len(data):
         sys.exit("section is %d bytes, the CSV has %d instructions: not the same code" % (size, len(data)))
-    # Sequences come in the order of the .text sections; pick the one whose extent fits.
-    seqs = [s for s in line_sequences(cubin) if s]
-    cands = [s for s in seqs if max(a for a, _, _ in s) < size and max(a for a, _, _ in s) >= size - 4096]
-    if len(cands) != 1:
-        sys.exit("cannot tell the kernel's line sequence apart (%d candidates)" % len(cands))
-    seq = sorted(cands[0], key=lambda x: x[0])
     addrs = [a for a, _, _ in seq]
     base = int(data[0][0], 16)
     by_line, by_file, stalls = collections.Counter(), collections.Counter(), collections.Counter()
@@ -95,10 +132,7 @@ def main():
         print("| %s | %.2f%% |" % (f.split("/")[-1], 100.0 * n / total))
     print("\n| line | instructions | stall samples | source |\n|---|---:|---:|---|")
     for (f, l), n in by_line.most_common(top):
-        try:
-            src = open(f).read().splitlines()[l - 1].strip()
-        except (OSError, IndexError):
-            src = ""
+        src = source_text(f, l)
         print("| %s:%d | %.2f%% | %.2f%% | `%s` |" % (f.split("/")[-1], l, 100.0 * n / total,
                                                     100.0 * stalls[(f, l)] / max(total_s, 1), src[:70]))
 
