@@ -57,7 +57,8 @@ class CensusExec : public gto::CpuBlockExec {
   }
 
   template <typename T, int W, typename Item, typename Comb>
-  gto::Vector<T, W> reduce(int count, const gto::Vector<T, W>& init, T* partial, Item&& item, Comb&& comb GTO_PHASE_SITE_PARAM) const {
+  gto::Vector<T, W> reduce(int count, const gto::Vector<T, W>& init, T* partial, Item&& item,
+                           Comb&& comb GTO_PHASE_SITE_PARAM) const {
     Site& s = enter<Item>(count, true);
     const auto t0 = Clock::now();
     const gto::Vector<T, W> r = CpuBlockExec::reduce(count, init, partial, item, comb);

@@ -974,11 +974,11 @@ class DubinsBlockSolver : private DubinsPhiKeep<T, std::is_same<T, float>::value
   static constexpr int kW = kB - kC;
 
   /// P^-1 b for b(i) a block vector's entries, read at constant indices and permuted by
-  /// Lu::solve's swaps (selects on the device). Reading b in pivot order instead, through a
-  /// composed permutation kept with each factor, with the factor's untaken swaps skipped by
-  /// warp votes (c7311c4, removed since), ran 11.7% fewer instructions but a 3.5-6% slower
-  /// kernel on an H100 (N = 32 float, 10^5 edges in one launch): the gathers' loads wait on
-  /// the permutation's, the selects do not.
+  /// Lu::solve's swaps (selects on the device). Reading b in pivot order instead
+  /// (Lu::solveGathered), with the factor's untaken swaps skipped by warp votes (c7311c4; the
+  /// votes are gone), ran 11.7% fewer instructions but a 3.5-6% slower kernel on an H100
+  /// (N = 32 float, 10^5 edges in one launch): the gathers' loads wait on the permutation's,
+  /// the selects do not.
   template <typename G>
   GTO_HD_INLINE static BVec solveWith(const Factor& P, const G& b) {
     BVec v;
