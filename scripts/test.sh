@@ -12,6 +12,16 @@ cmake -S "$root" -B "$root/build" -DGTO_WERROR=ON
 cmake --build "$root/build" -j"$jobs"
 ctest --test-dir "$root/build" --output-on-failure -j"$jobs"
 
+# The phase-profile build (cuda/CMakeLists.txt, GTO_PHASE_PROFILE) adds code to the kernel that
+# no other build compiles: build its library here so that it keeps compiling without warnings.
+# (Only where the main build had nvcc: it then made the CUDA library.)
+if [ -f "$root/build/cuda/libgputrajopt_cuda.a" ]; then
+  echo "== phase-profile build of the CUDA library (compile only)"
+  cmake -S "$root" -B "$root/build-prof" -DGTO_CUDA=ON -DGTO_PHASE_PROFILE=ON -DGTO_WERROR=ON \
+        -DGTO_BUILD_TESTS=OFF -DGTO_BUILD_DEMOS=OFF
+  cmake --build "$root/build-prof" -j"$jobs" --target gputrajopt_cuda
+fi
+
 echo "== sanitizer build (ASan + UBSan, CPU parts only)"
 cmake -S "$root" -B "$root/build-asan" -DGTO_CUDA=OFF -DGTO_SANITIZE=ON -DGTO_WERROR=ON \
       -DGTO_BUILD_DEMOS=OFF -DCMAKE_BUILD_TYPE=RelWithDebInfo
