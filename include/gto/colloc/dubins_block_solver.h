@@ -986,13 +986,10 @@ class DubinsBlockSolver : private DubinsPhiKeep<T, std::is_same<T, float>::value
     for (int i = 0; i < kB; ++i) v[i] = b(i);
     return P.solve(v);
   }
-  /// P^-1 times column c of a coupling M.
-  GTO_HD_INLINE static BVec solveCouplingColumn(const Factor& P, const Coupling& M, int c) {
+  /// P^-1 times column c of a block matrix: a coupling or a right-hand side block.
+  template <typename Block>
+  GTO_HD_INLINE static BVec solveColumn(const Factor& P, const Block& M, int c) {
     return solveWith(P, [&](int i) { return M(i, c); });
-  }
-  /// P^-1 times column c of a right-hand side block.
-  GTO_HD_INLINE static BVec solveRhsColumn(const Factor& P, const Matrix<T, kB, 2>& r, int c) {
-    return solveWith(P, [&](int i) { return r(i, c); });
   }
   /// Column c of an eliminated block's b = P^-1 Lc, as a block vector.
   GTO_HD_INLINE static BVec elimColumn(const DubinsElimScratch<T>& es, int c) {
@@ -1035,35 +1032,70 @@ class DubinsBlockSolver : private DubinsPhiKeep<T, std::is_same<T, float>::value
     return f.ok();
   }
 
+  /// Whether the block solve keeps one code site for each kind of work: factor() factors
+  /// block 0 at the levels' LU site, solveBlocks() solves it at the odd blocks' site, and
+  /// the odd blocks' g and b columns share one solve. The kernel waits on instruction fetch,
+  /// and float's is 269,312 bytes of SASS with it instead of 315,392 (194 registers instead of
+  /// 218): on an H200 its fetch stalls fell from 0.62 to 0.43 cycles an instruction issued
+  /// (ncu) and 10^5 edges at N = 32 took 50.4 ms instead of 56.0 (docs/benchmarks.md, sixteenth
+  /// session). Double keeps its sites: with them merged ptxas gives its kernel a stack frame
+  /// (72 bytes for the LU's alone, 416 with all three; sm_90).
+  static constexpr bool kSharedSites = std::is_same<T, float>::value;
+
+  /// Keeps column c of the right neighbour's coupling with odd block odd (level s overwrites
+  /// that L) in U[odd]: here rather than with the factorization, whose registers are the
+  /// kernel's peak.
+  GTO_HD_INLINE void keepRightCoupling(int odd, int s, int c) {
+    GTO_UNROLL
+    for (int r = 0; r < kB; ++r) wk_.U[odd](r, c) = odd + s <= positions() ? wk_.L[odd + s](r, c) : T(0);
+  }
+
   /// Factors the assembled block part by cyclic reduction; false if a pivot block is
   /// singular or not finite. The block at position k couples with its left neighbour o through
   /// L_k = [0 | Lc_k] (Lc_k = wk_.L[k], 7 x 4); the right neighbour's coupling is L_o^T.
   GTO_HD bool factor() {
     // Positions 0 .. positions(): the identity blocks, then blocks 0 .. N (see dubinsReductionPad).
-    for (int s = 1; s <= positions(); s *= 2) {
-      const int nOdd = (positions() / s + 1) / 2;  // blocks s, 3s, 5s, ... <= positions()
+    // In float the pass after the last level factors block 0 alone, at the same site as the
+    // levels' blocks, so the LU's code is in the kernel once (see kSharedSites); double factors
+    // block 0 after the loop.
+    // (Double's loop and items are written as before kSharedSites, so its kernel is unchanged.)
+    for (int s = 1; kSharedSites || s <= positions(); s *= 2) {
+      const bool last = kSharedSites && s > positions();
+      const int nOdd = last ? 1 : (positions() / s + 1) / 2;  // blocks s, 3s, 5s, ... <= positions()
       const T okAll = minOf(nOdd, T(1), [&](int m) {
-        const int i = s * (2 * m + 1);
+        const int i = last ? 0 : s * (2 * m + 1);
         return Vector<T, 1>(factorBlock(wk_.P[i]) ? T(1) : T(0));
       });
       if (!(okAll > T(0))) return false;
+      if (last) return true;
       // Odd block m = (i / s - 1) / 2: item (m, column), the 4 columns of g, then of b.
       ex_.forEach(nOdd * 2 * kC, [&](int it) {
         const int m = it / (2 * kC), c = it % (2 * kC);
-        const Factor& P = wk_.P[s * (2 * m + 1)];
+        const int odd = s * (2 * m + 1);
+        const Factor& P = wk_.P[odd];
         DubinsElimScratch<T>& es = wk_.elim[m];
-        if (c < kC) {
-          // Keep column c of the right neighbour's coupling with odd (this level overwrites that
-          // L): here rather than with the factorization, whose registers are the kernel's peak.
-          const int odd = s * (2 * m + 1);
-          GTO_UNROLL
-          for (int r = 0; r < kB; ++r) wk_.U[odd](r, c) = odd + s <= positions() ? wk_.L[odd + s](r, c) : T(0);
+        if constexpr (kSharedSites) {
+          const bool gColumn = c < kC;
+          if (gColumn) keepRightCoupling(odd, s, c);
+          // Column c of (P_o^-1)_SS (P_o^-1 e_{kW + c}) or column c - kC of b = P_o^-1 L_o: one
+          // solve site for both.
+          const BVec x =
+              solveWith(P, [&](int i) { return gColumn ? (i == kW + c ? T(1) : T(0)) : wk_.L[odd](i, c - kC); });
+          if (gColumn) {
+            GTO_UNROLL
+            for (int r = 0; r < kC; ++r) es.g(r, c) = x[kW + r];
+          } else {
+            GTO_UNROLL
+            for (int r = 0; r < kB; ++r) es.b(r, c - kC) = x[r];
+          }
+        } else if (c < kC) {
+          keepRightCoupling(odd, s, c);
           // Column c of (P_o^-1)_SS: P_o^-1 times the unit vector e_{kW + c}.
           const BVec x = solveWith(P, [&](int i) { return i == kW + c ? T(1) : T(0); });
           GTO_UNROLL
           for (int r = 0; r < kC; ++r) es.g(r, c) = x[kW + r];
         } else {
-          const BVec x = solveCouplingColumn(P, wk_.L[s * (2 * m + 1)], c - kC);
+          const BVec x = solveColumn(P, wk_.L[odd], c - kC);
           GTO_UNROLL
           for (int r = 0; r < kB; ++r) es.b(r, c - kC) = x[r];
         }
@@ -1106,10 +1138,12 @@ class DubinsBlockSolver : private DubinsPhiKeep<T, std::is_same<T, float>::value
         }
       });
     }
-    const T ok0 = minOf(1, T(1), [&](int) {
-      return Vector<T, 1>(factorBlock(wk_.P[0]) ? T(1) : T(0));
-    });
-    return ok0 > T(0);
+    if constexpr (!kSharedSites) {
+      const T ok0 = minOf(1, T(1), [&](int) { return Vector<T, 1>(factorBlock(wk_.P[0]) ? T(1) : T(0)); });
+      return ok0 > T(0);
+    } else {
+      return false;  // not reached: the loop returns after block 0
+    }
   }
 
   /// The back substitution at odd position i of stride s, column c: r_i holds
@@ -1130,15 +1164,19 @@ class DubinsBlockSolver : private DubinsPhiKeep<T, std::is_same<T, float>::value
   /// the couplings; back: x_o = z_o - P_o^-1 (couplings times the kept neighbours' x).
   GTO_HD void solveBlocks() {
     int sTop = 1;
-    for (int s = 1; s <= positions(); s *= 2) {
-      sTop = s;
-      const int nOdd = (positions() / s + 1) / 2;
+    // In float the pass after the last level solves block 0 (x_0 = P_0^-1 r_0) at the odd
+    // blocks' site (see kSharedSites); double solves it after the loop.
+    for (int s = 1; kSharedSites || s <= positions(); s *= 2) {
+      const bool last = kSharedSites && s > positions();
+      const int nOdd = last ? 1 : (positions() / s + 1) / 2;
       ex_.forEach(nOdd * 2, [&](int it) {
-        const int o = s * (2 * (it / 2) + 1), c = it % 2;
-        const BVec z = solveRhsColumn(wk_.P[o], wk_.r[o], c);
+        const int o = last ? 0 : s * (2 * (it / 2) + 1), c = it % 2;
+        const BVec z = solveColumn(wk_.P[o], wk_.r[o], c);
         GTO_UNROLL
         for (int i = 0; i < kB; ++i) wk_.r[o](i, c) = z[i];
       });
+      if (last) break;
+      sTop = s;
       const int nKept = positions() / (2 * s) + 1;
       ex_.forEach(nKept * 2, [&](int it) {
         const int e = 2 * s * (it / 2), c = it % 2;
@@ -1149,11 +1187,13 @@ class DubinsBlockSolver : private DubinsPhiKeep<T, std::is_same<T, float>::value
         for (int i = 0; i < kB; ++i) wk_.r[e](i, c) -= y[i];
       });
     }
-    ex_.forEach(2, [&](int c) {
-      const BVec x = solveRhsColumn(wk_.P[0], wk_.r[0], c);
-      GTO_UNROLL
-      for (int i = 0; i < kB; ++i) wk_.r[0](i, c) = x[i];
-    });
+    if constexpr (!kSharedSites) {
+      ex_.forEach(2, [&](int c) {
+        const BVec x = solveColumn(wk_.P[0], wk_.r[0], c);
+        GTO_UNROLL
+        for (int i = 0; i < kB; ++i) wk_.r[0](i, c) = x[i];
+      });
+    }
     for (int s = sTop; s >= 1; s /= 2) {
       const int nOdd = (positions() / s + 1) / 2;
       ex_.forEach(nOdd * 2, [&](int it) {
