@@ -1042,6 +1042,17 @@ class DubinsBlockSolver : private DubinsPhiKeep<T, std::is_same<T, float>::value
   /// (72 bytes for the LU's alone, 416 with all three; sm_90).
   static constexpr bool kSharedSites = std::is_same<T, float>::value;
 
+  /// Column c of an odd block's g = (P_o^-1)_SS from x = P_o^-1 e_{kW + c} (its knot rows).
+  GTO_HD_INLINE static void storeG(DubinsElimScratch<T>& es, int c, const BVec& x) {
+    GTO_UNROLL
+    for (int r = 0; r < kC; ++r) es.g(r, c) = x[kW + r];
+  }
+  /// Column c of an odd block's b = P_o^-1 L_o from x, that column solved.
+  GTO_HD_INLINE static void storeB(DubinsElimScratch<T>& es, int c, const BVec& x) {
+    GTO_UNROLL
+    for (int r = 0; r < kB; ++r) es.b(r, c) = x[r];
+  }
+
   /// Keeps column c of the right neighbour's coupling with odd block odd (level s overwrites
   /// that L) in U[odd]: here rather than with the factorization, whose registers are the
   /// kernel's peak.
@@ -1081,23 +1092,16 @@ class DubinsBlockSolver : private DubinsPhiKeep<T, std::is_same<T, float>::value
           // solve site for both.
           const BVec x =
               solveWith(P, [&](int i) { return gColumn ? (i == kW + c ? T(1) : T(0)) : wk_.L[odd](i, c - kC); });
-          if (gColumn) {
-            GTO_UNROLL
-            for (int r = 0; r < kC; ++r) es.g(r, c) = x[kW + r];
-          } else {
-            GTO_UNROLL
-            for (int r = 0; r < kB; ++r) es.b(r, c - kC) = x[r];
-          }
+          if (gColumn)
+            storeG(es, c, x);
+          else
+            storeB(es, c - kC, x);
         } else if (c < kC) {
           keepRightCoupling(odd, s, c);
           // Column c of (P_o^-1)_SS: P_o^-1 times the unit vector e_{kW + c}.
-          const BVec x = solveWith(P, [&](int i) { return i == kW + c ? T(1) : T(0); });
-          GTO_UNROLL
-          for (int r = 0; r < kC; ++r) es.g(r, c) = x[kW + r];
+          storeG(es, c, solveWith(P, [&](int i) { return i == kW + c ? T(1) : T(0); }));
         } else {
-          const BVec x = solveColumn(P, wk_.L[odd], c - kC);
-          GTO_UNROLL
-          for (int r = 0; r < kB; ++r) es.b(r, c - kC) = x[r];
+          storeB(es, c - kC, solveColumn(P, wk_.L[odd], c - kC));
         }
       });
       // Kept blocks e = 0, 2s, 4s, ...: item (e, column), 7 columns of D_e, then the 4
