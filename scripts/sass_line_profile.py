@@ -8,6 +8,8 @@ The device machine has no nvdisasm; this machine's readelf decodes the cubin's .
 
 usage (static code size, no device run: SASS bytes per source line and file of one kernel):
   scripts/sass_line_profile.py --size kernel.cubin SECTION_SUBSTRING [TOP]
+usage (size and MD5 of each matching kernel's SASS, with registers and stack from ptxas -v's log):
+  scripts/sass_line_profile.py --md5 kernel.cubin SECTION_SUBSTRING [PTXAS_LOG]
 usage (executed instructions):
   # on the device (see scripts/device_steps_session13.txt, step ncu):
   #   ncu ... --section SourceCounters -o rep APP && ncu -i rep.ncu-rep --page source --csv --print-source sass > sass.csv
@@ -20,18 +22,20 @@ instruction count times 16 bytes.
 import bisect
 import collections
 import csv
+import hashlib
 import re
 import subprocess
 import sys
 
 
 def sections(cubin):
+    """The cubin's .text sections: (name, size, file offset), in order."""
     out = subprocess.run(["readelf", "-S", "-W", cubin], capture_output=True, text=True).stdout
     secs = []
     for line in out.splitlines():
-        m = re.search(r"\]\s+(\.text\.\S+)\s+PROGBITS\s+\S+\s+\S+\s+([0-9a-f]+)", line)
+        m = re.search(r"\]\s+(\.text\.\S+)\s+PROGBITS\s+\S+\s+([0-9a-f]+)\s+([0-9a-f]+)", line)
         if m:
-            secs.append((m.group(1), int(m.group(2), 16)))
+            secs.append((m.group(1), int(m.group(3), 16), int(m.group(2), 16)))
     return secs
 
 
@@ -67,7 +71,7 @@ def source_text(path, line):
 def kernel_sequence(cubin, want):
     """The .text section matching want, its size, and its line sequence sorted by address."""
     secs = sections(cubin)
-    idx = [i for i, (name, _) in enumerate(secs) if want in name]
+    idx = [i for i, (name, _, _) in enumerate(secs) if want in name]
     if len(idx) != 1:
         sys.exit("need exactly one .text section matching %r, found %d" % (want, len(idx)))
     size = secs[idx[0]][1]
@@ -77,6 +81,22 @@ def kernel_sequence(cubin, want):
     if len(cands) != 1:
         sys.exit("cannot tell the kernel's line sequence apart (%d candidates)" % len(cands))
     return size, sorted(cands[0], key=lambda x: x[0])
+
+
+def code_md5(cubin, want, ptxas_log):
+    """Why: "the change leaves this kernel's code alone" is checked by comparing these MD5s
+    of each matching kernel's SASS; ptxas -v's log (optional) adds its registers and stack."""
+    props = {}
+    if ptxas_log:
+        log = open(ptxas_log).read()
+        for m in re.finditer(r"Function properties for (\S+)\n\s+(.*)\n.*?Used (\d+) registers", log):
+            props[m.group(1)] = "%s registers, %s" % (m.group(3), m.group(2).strip())
+    data = open(cubin, "rb").read()
+    for name, size, off in sections(cubin):
+        if want in name:
+            fn = name[len(".text."):]
+            print("%7d bytes  md5 %s  %s  %s" % (size, hashlib.md5(data[off:off + size]).hexdigest(),
+                                                 props.get(fn, ""), fn))
 
 
 def code_size(cubin, want, top):
@@ -99,6 +119,9 @@ def code_size(cubin, want, top):
 
 
 def main():
+    if sys.argv[1] == "--md5":
+        code_md5(sys.argv[2], sys.argv[3], sys.argv[4] if len(sys.argv) > 4 else None)
+        return
     if sys.argv[1] == "--size":
         code_size(sys.argv[2], sys.argv[3], int(sys.argv[4]) if len(sys.argv) > 4 else 40)
         return
