@@ -69,6 +69,35 @@ if(GTO_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# ---- Fused multiply-add on the host ------------------------------------------------------------
+# The solver's products and eliminations are written with gto::fmadd (linalg/scalar_math.h):
+# an exact fused multiply-add on both sides, so the CPU backends and the kernel (built without
+# nvcc's own contraction, cuda/CMakeLists.txt) do the same arithmetic and take the same branches.
+# -ffp-contract=off keeps GCC from fusing anything else; -mfma makes each fmadd one instruction
+# instead of a call to libm's fma (the same bits, far slower). AUTO: -mfma where the compiler
+# takes it and the build machine's CPU has FMA; the binaries then need such a CPU.
+set(GTO_HOST_FMA AUTO CACHE STRING "Host FMA instructions (-mfma): AUTO (if this CPU has them), ON, OFF")
+set_property(CACHE GTO_HOST_FMA PROPERTY STRINGS AUTO ON OFF)
+add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-ffp-contract=off>)
+set(GTO_USE_HOST_FMA OFF)
+if(GTO_HOST_FMA STREQUAL "ON")
+  set(GTO_USE_HOST_FMA ON)
+elseif(GTO_HOST_FMA STREQUAL "AUTO")
+  include(CheckCXXSourceRuns)
+  set(CMAKE_REQUIRED_FLAGS -mfma)
+  check_cxx_source_runs([=[
+    int main() { __builtin_cpu_init(); return __builtin_cpu_supports("fma") ? 0 : 1; }
+  ]=] GTO_CPU_HAS_FMA)
+  unset(CMAKE_REQUIRED_FLAGS)
+  if(GTO_CPU_HAS_FMA)
+    set(GTO_USE_HOST_FMA ON)
+  endif()
+endif()
+if(GTO_USE_HOST_FMA)
+  add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-mfma>)
+endif()
+message(STATUS "gputrajopt: host FMA instructions ${GTO_USE_HOST_FMA} (GTO_HOST_FMA=${GTO_HOST_FMA})")
+
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 include(cmake/ompl_target.cmake)
 include(cmake/ipopt.cmake)

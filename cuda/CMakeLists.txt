@@ -12,10 +12,11 @@ target_include_directories(gputrajopt_cuda PUBLIC
 target_link_libraries(gputrajopt_cuda
   PUBLIC gputrajopt CUDA::cudart_static
   PRIVATE $<BUILD_INTERFACE:gto_warnings> $<BUILD_INTERFACE:Eigen3::Eigen>)
-# No FMA contraction in the solver kernel: the CPU backends (x86-64, no -mfma) round every
-# product and sum, and the kernel must do the same arithmetic to take the same branches
-# (identical statuses, costs far inside 1e-9; measured with contraction: a few edges per
-# hundred took another path).
+# No FMA contraction in the solver kernel: nvcc would fuse a * b + c wherever it likes, the CPU
+# backends (-ffp-contract=off) never, and the two would take different branches (measured with
+# contraction: a few edges per hundred took another path). The solver's fused multiply-adds
+# are written out instead (gto::fmadd: products, dots, LU updates), exact on both sides, so the kernel
+# still gets FFMA there and its statuses stay the CPU's, costs far inside 1e-9.
 # -lineinfo: source-level profiles (Nsight Compute) without changing the code generated.
 set_source_files_properties(dubins_kernel.cu PROPERTIES COMPILE_OPTIONS "-fmad=false;-lineinfo")
 # The clearance kernel likewise: its bounds equal the host check's bit for bit.

@@ -1,6 +1,7 @@
 # Linalg tests: host sources always; device comparisons only with CUDA.
 target_sources(gto_tests PRIVATE
   matrix_base_test.cpp
+  fmadd_test.cpp
   sincos_test.cpp
   core_static_test.cpp
   decomp_rotation_test.cpp
@@ -26,6 +27,13 @@ if(GTO_SANITIZE)
   set_source_files_properties(${gto_linalg_sweeps} TARGET_DIRECTORY gto_tests PROPERTIES
     COMPILE_DEFINITIONS GTO_TEST_REDUCED_SIZES=1
     COMPILE_OPTIONS "-O0;-g1")
+endif()
+# With -mfma (GTO_HOST_FMA, which implies AVX) GCC 12 reports an AVX load inside Eigen's copy
+# of a dynamic-size block as partly out of bounds. Eigen takes that path only when a whole
+# packet is left; GCC's -Warray-bounds gives this false positive on AVX loads in 12 and 13.
+if(GTO_USE_HOST_FMA AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  set_property(SOURCE ${gto_linalg_sweeps} TARGET_DIRECTORY gto_tests APPEND PROPERTY
+    COMPILE_OPTIONS "-Wno-array-bounds")
 endif()
 if(GTO_HAVE_CUDA)
   target_sources(gto_tests PRIVATE

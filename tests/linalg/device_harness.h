@@ -5,7 +5,8 @@
 //
 // Tolerance. Host and device compile the same source but do not round the same way: nvcc
 // contracts a*b+c into one FMA (one rounding instead of two) wherever it likes, the host
-// build (x86-64, ISO C++, no -march) never does, and device sqrt/sin/cos/atan2 may differ
+// build (-ffp-contract=off) never does (the products, dots and factorizations fuse on both
+// sides alike: gto::fmadd), and device sqrt/sin/cos/atan2 may differ
 // from glibc's by an ulp or two. In a length-n sum every contraction moves the result by up
 // to one rounding of a partial sum, so two correct results differ by about n ulps of the
 // largest partial sum, times the conditioning of what follows (solves, inverses, chains of

@@ -1004,7 +1004,7 @@ class DubinsBlockSolver : private DubinsPhiKeep<T, std::is_same<T, float>::value
     GTO_UNROLL
     for (int r = 0; r < kB; ++r) {
       GTO_UNROLL
-      for (int i = 0; i < kC; ++i) y[r] += M(r, i) * x[kW + i];
+      for (int i = 0; i < kC; ++i) y[r] = gto::fmadd(M(r, i), x[kW + i], y[r]);
     }
     return y;
   }
@@ -1014,7 +1014,7 @@ class DubinsBlockSolver : private DubinsPhiKeep<T, std::is_same<T, float>::value
     GTO_UNROLL
     for (int r = 0; r < kB; ++r) {
       GTO_UNROLL
-      for (int i = 0; i < kC; ++i) y[kW + i] += M(r, i) * x[r];
+      for (int i = 0; i < kC; ++i) y[kW + i] = gto::fmadd(M(r, i), x[r], y[kW + i]);
     }
     return y;
   }
@@ -1121,7 +1121,8 @@ class DubinsBlockSolver : private DubinsPhiKeep<T, std::is_same<T, float>::value
             GTO_UNROLL
             for (int a = 0; a < kC; ++a) {
               GTO_UNROLL
-              for (int b = 0; b < kC; ++b) t[kW + a] += g(a, b) * wk_.U[o](c, b);
+              for (int b = 0; b < kC; ++b)
+                t[kW + a] = gto::fmadd(g(a, b), wk_.U[o](c, b), t[kW + a]);
             }
             y = y + couplingTimes(wk_.U[o], t);
           }
@@ -1236,14 +1237,14 @@ class DubinsBlockSolver : private DubinsPhiKeep<T, std::is_same<T, float>::value
       for (int i = 0; i < kB; ++i) bad += finite(x[i]) ? T(0) : T(1);
       GTO_UNROLL
       for (int i = 3; i < kB; ++i) {
-        e[0] += x[i] * r0[i];
-        e[1] += x[i] * x[i];
+        e[0] = gto::fmadd(x[i], r0[i], e[0]);
+        e[1] = gto::fmadd(x[i], x[i], e[1]);
       }
       if (k > 0) {
         GTO_UNROLL
         for (int i = 0; i < 3; ++i) {
-          e[2] += x[i] * r0[i];
-          e[3] += x[i] * x[i];
+          e[2] = gto::fmadd(x[i], r0[i], e[2]);
+          e[3] = gto::fmadd(x[i], x[i], e[3]);
         }
         dlOut[k - 1] = x.template segment<0, 3>();
       }
@@ -1378,8 +1379,8 @@ class DubinsBlockSolver : private DubinsPhiKeep<T, std::is_same<T, float>::value
       const T u = wk_.w[k].template ve<3>();
       T gk = T(0);
       GTO_UNROLL
-      for (int i = 0; i < 4; ++i) gk += gc[i] * wk_.dw[k][i];
-      gk += (-mu / (u + T(1)) + mu / (T(1) - u)) * wk_.dw[k].template ve<3>();
+      for (int i = 0; i < 4; ++i) gk = gto::fmadd(gc[i], wk_.dw[k][i], gk);
+      gk = gto::fmadd(-mu / (u + T(1)) + mu / (T(1) - u), wk_.dw[k].template ve<3>(), gk);
       e[1] = gk;
       return e;
     });

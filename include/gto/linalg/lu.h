@@ -121,7 +121,7 @@ class Lu : private detail::LuExtras<T, N, S> {
         const T l = lu_(i, k) * inv;
         lu_(i, k) = l;
         GTO_FACTOR_UNROLL
-        for (int j = k + 1; j < N; ++j) lu_(i, j) -= l * lu_(k, j);
+        for (int j = k + 1; j < N; ++j) lu_(i, j) = gto::fmadd(-l, lu_(k, j), lu_(i, j));
       }
       const T absPivot = gto::abs(pivot);
       minPivot = (k == 0 || absPivot < minPivot) ? absPivot : minPivot;

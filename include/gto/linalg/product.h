@@ -1,6 +1,6 @@
 /// @file
 /// Product: matrix-matrix and matrix-vector products, coefficients summed over k at compile
-/// time (k = 0, 1, ... in order, so each entry is one chain of fused multiply-adds).
+/// time (in pairs of fused multiply-adds, detail::pairedSum).
 #pragma once
 
 #include <type_traits>
@@ -9,6 +9,7 @@
 #include "gto/config.h"
 #include "gto/linalg/expression.h"
 #include "gto/linalg/matrix.h"
+#include "gto/linalg/scalar_math.h"
 
 namespace gto {
 
@@ -21,10 +22,49 @@ using ProductNestedT =
     std::conditional_t<IsCheap<E>::value, NestedT<E>,
                        Matrix<typename E::Scalar, E::kRows, E::kCols>>;
 
-template <int i, int j, typename L, typename Rt, int... k>
-GTO_HD_INLINE typename L::Scalar productCoeff(const L& l, const Rt& r,
-                                              std::integer_sequence<int, k...>) {
-  return (... + (l.template coeff<i, k>() * r.template coeff<k, j>()));
+/// sum over k < K of a_k b_k for a Terms type with a<k>() and b<k>(): the pairs
+/// fmadd(a_2m, b_2m, a_2m+1 b_2m+1) summed left to right, an odd last term fused into the sum.
+/// Why pairs and not one chain of fmadds: a chain costs K dependent FMA latencies, where the
+/// pairs cost one multiply, one FMA and K / 2 - 1 adds; that matters in the kernel (latency-
+/// bound) and on CPUs whose adds are faster than their FMAs. Host and device run this same
+/// order, so both round alike.
+template <typename T, int K, typename Terms, int... m>
+GTO_HD_INLINE T pairedSum(const Terms& t, std::integer_sequence<int, m...>) {
+  static_assert(K >= 1, "gto: a sum of products needs at least one term");
+  T s;
+  if constexpr (K == 1) {
+    s = t.template a<0>() * t.template b<0>();
+  } else {
+    s = gto::fmadd(t.template a<0>(), t.template b<0>(), t.template a<1>() * t.template b<1>());
+    ((s = s + gto::fmadd(t.template a<2 * m + 2>(), t.template b<2 * m + 2>(),
+                         t.template a<2 * m + 3>() * t.template b<2 * m + 3>())),
+     ...);
+    if constexpr (K % 2 == 1) s = gto::fmadd(t.template a<K - 1>(), t.template b<K - 1>(), s);
+  }
+  return s;
+}
+/// The pair sequence pairedSum<T, K> takes: K / 2 - 1 further pairs after the first.
+template <int K>
+using PairedSumSequence = std::make_integer_sequence<int, (K / 2 > 1 ? K / 2 - 1 : 0)>;
+
+/// Terms of entry (i, j) of l * r: l(i, k) and r(k, j).
+template <int i, int j, typename L, typename Rt>
+struct ProductTerms {
+  const L& l;   ///< left operand
+  const Rt& r;  ///< right operand
+  /// l(i, k).
+  template <int k>
+  GTO_HD_INLINE typename L::Scalar a() const { return l.template coeff<i, k>(); }
+  /// r(k, j).
+  template <int k>
+  GTO_HD_INLINE typename L::Scalar b() const { return r.template coeff<k, j>(); }
+};
+
+/// Entry (i, j) of l * r, summed as pairedSum does.
+template <int i, int j, typename L, typename Rt>
+GTO_HD_INLINE typename L::Scalar productCoeff(const L& l, const Rt& r) {
+  return pairedSum<typename L::Scalar, L::kCols>(ProductTerms<i, j, L, Rt>{l, r},
+                                                 PairedSumSequence<L::kCols>{});
 }
 
 }  // namespace detail
@@ -44,7 +84,7 @@ class Product : public ExprBase<Product<L, Rt>, typename L::Scalar, L::kRows, Rt
   /// Expression protocol: entry (i, j) = sum over k of l(i, k) * r(k, j).
   template <int i, int j>
   GTO_HD_INLINE typename L::Scalar coeff() const {
-    return detail::productCoeff<i, j>(l_, r_, std::make_integer_sequence<int, L::kCols>{});
+    return detail::productCoeff<i, j>(l_, r_);
   }
 
  private:

@@ -1,6 +1,7 @@
 /// @file
 /// Reductions and small helpers: dot, cross, outer, skew, and the members squaredNorm, norm,
-/// normalized, trace, sum, maxAbs. Sums run left to right over entries in row-major order.
+/// normalized, trace, sum, maxAbs. Sums run left to right over entries in row-major order
+/// (dot and squaredNorm: in pairs of fused multiply-adds, detail::pairedSum).
 #pragma once
 
 #include <utility>
@@ -17,19 +18,34 @@ namespace gto {
 
 namespace detail {
 
-template <typename A, typename B, int... k>
-GTO_HD_INLINE typename A::Scalar dotCoeffs(const A& a, const B& b,
-                                           std::integer_sequence<int, k...>) {
-  return (... + (vcoeff<k>(a) * vcoeff<k>(b)));
-}
+/// Terms of a dot product: entries k of a and b (vectors, row or column).
+template <typename A, typename B>
+struct DotTerms {
+  const A& x;  ///< first vector
+  const B& y;  ///< second vector
+  /// x_k.
+  template <int k>
+  GTO_HD_INLINE typename A::Scalar a() const { return vcoeff<k>(x); }
+  /// y_k.
+  template <int k>
+  GTO_HD_INLINE typename A::Scalar b() const { return vcoeff<k>(y); }
+};
+/// Terms of a squared norm: entry k of e (row-major) twice.
+template <typename E>
+struct SquareTerms {
+  const E& e;  ///< the expression
+  /// e_k.
+  template <int k>
+  GTO_HD_INLINE typename E::Scalar a() const {
+    return e.template coeff<k / E::kCols, k % E::kCols>();
+  }
+  /// e_k again.
+  template <int k>
+  GTO_HD_INLINE typename E::Scalar b() const { return a<k>(); }
+};
 template <typename E, int... k>
 GTO_HD_INLINE typename E::Scalar sumCoeffs(const E& e, std::integer_sequence<int, k...>) {
   return (... + e.template coeff<k / E::kCols, k % E::kCols>());
-}
-template <typename E, int... k>
-GTO_HD_INLINE typename E::Scalar squaredNormCoeffs(const E& e, std::integer_sequence<int, k...>) {
-  return (... + (e.template coeff<k / E::kCols, k % E::kCols>() *
-                 e.template coeff<k / E::kCols, k % E::kCols>()));
 }
 template <typename E, int... k>
 GTO_HD_INLINE typename E::Scalar traceCoeffs(const E& e, std::integer_sequence<int, k...>) {
@@ -50,7 +66,8 @@ GTO_HD_INLINE T dot(const ExprBase<A, T, R, C>& a, const ExprBase<B, T2, R2, C2>
   detail::checkSameShape<T, R * C, 1, T2, R2 * C2, 1>();
   detail::checkVectorSize<R, C, R * C>();
   detail::checkVectorSize<R2, C2, R * C>();
-  return detail::dotCoeffs(a.derived(), b.derived(), std::make_integer_sequence<int, R * C>{});
+  return detail::pairedSum<T, R * C>(detail::DotTerms<A, B>{a.derived(), b.derived()},
+                                      detail::PairedSumSequence<R * C>{});
 }
 
 /// Cross product a x b of two 3-vectors, evaluated; same shape as a.
@@ -98,7 +115,8 @@ GTO_HD_INLINE Matrix<T, R, C> ExprBase<Derived, T, R, C>::cross(
 }
 template <typename Derived, typename T, int R, int C>
 GTO_HD_INLINE T ExprBase<Derived, T, R, C>::squaredNorm() const {
-  return detail::squaredNormCoeffs(derived(), std::make_integer_sequence<int, R * C>{});
+  return detail::pairedSum<T, R * C>(detail::SquareTerms<Derived>{derived()},
+                                      detail::PairedSumSequence<R * C>{});
 }
 template <typename Derived, typename T, int R, int C>
 GTO_HD_INLINE T ExprBase<Derived, T, R, C>::norm() const {

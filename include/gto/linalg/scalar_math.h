@@ -87,6 +87,24 @@ GTO_SCALAR_MATH2_(atan2, atan2f, atan2)
 #undef GTO_SCALAR_MATH_
 #undef GTO_SCALAR_MATH2_
 
+/// a * b + c rounded once (IEEE fused multiply-add), the same bits on host and device. The
+/// solver's products and eliminations use it so that the kernel, which is built without
+/// nvcc's FMA contraction (cuda/CMakeLists.txt), still gets FFMA where it matters: explicit
+/// fma is exact on both sides, so the CPU backends and the kernel take the same branches.
+/// On the host it is one instruction where the build has -mfma (GTO_HOST_FMA), else libm's.
+template <typename T>
+GTO_HD_INLINE std::enable_if_t<std::is_floating_point<T>::value, T> fmadd(T a, T b, T c) {
+#if defined(__CUDA_ARCH__)
+  if constexpr (std::is_same<T, float>::value) {
+    return ::fmaf(a, b, c);
+  } else {
+    return ::fma(a, b, c);
+  }
+#else
+  return std::fma(a, b, c);
+#endif
+}
+
 /// The larger of a and b, as `a < b ? b : a` (so a when they compare equal or b is NaN).
 template <typename T>
 GTO_HD_INLINE T max(T a, T b) {
