@@ -999,23 +999,15 @@ class DubinsBlockSolver : private DubinsPhiKeep<T, std::is_same<T, float>::value
     return v;
   }
   /// M times the knot rows of x: a block column from the left neighbour's knot variables.
+  /// (Products here and below go through the matrix library, so every sum of products in
+  /// the solver has pairedSum's one order, on the host and the device alike.)
   GTO_HD_INLINE static BVec couplingTimes(const Coupling& M, const BVec& x) {
-    BVec y = BVec::zero();
-    GTO_UNROLL
-    for (int r = 0; r < kB; ++r) {
-      GTO_UNROLL
-      for (int i = 0; i < kC; ++i) y[r] = gto::fmadd(M(r, i), x[kW + i], y[r]);
-    }
-    return y;
+    return BVec(M * x.template segment<kW, kC>());
   }
   /// M^T x, placed in the knot rows of a block (zeros elsewhere).
   GTO_HD_INLINE static BVec couplingTransposeTimes(const Coupling& M, const BVec& x) {
     BVec y = BVec::zero();
-    GTO_UNROLL
-    for (int r = 0; r < kB; ++r) {
-      GTO_UNROLL
-      for (int i = 0; i < kC; ++i) y[kW + i] = gto::fmadd(M(r, i), x[r], y[kW + i]);
-    }
+    y.template segment<kW, kC>() = M.transpose() * x;
     return y;
   }
 
@@ -1117,13 +1109,11 @@ class DubinsBlockSolver : private DubinsPhiKeep<T, std::is_same<T, float>::value
           if (e >= s) {  // left neighbour o = e - s: D_e -= L_e P_o^-1 L_e^T = U_o g_o U_o^T col c
             const int o = e - s;
             const Matrix<T, kC, kC>& g = wk_.elim[q - 1].g;
-            BVec t = BVec::zero();
+            Vector<T, kC> uc;  // row c of U_o (c is the item's, known only at run time)
             GTO_UNROLL
-            for (int a = 0; a < kC; ++a) {
-              GTO_UNROLL
-              for (int b = 0; b < kC; ++b)
-                t[kW + a] = gto::fmadd(g(a, b), wk_.U[o](c, b), t[kW + a]);
-            }
+            for (int b = 0; b < kC; ++b) uc[b] = wk_.U[o](c, b);
+            BVec t = BVec::zero();
+            t.template segment<kW, kC>() = g * uc;
             y = y + couplingTimes(wk_.U[o], t);
           }
           if (e + s <= positions() && c >= kW) {  // right neighbour o = e + s: D_e -= L_o^T P_o^-1 L_o = L_o^T b_o
@@ -1235,17 +1225,11 @@ class DubinsBlockSolver : private DubinsPhiKeep<T, std::is_same<T, float>::value
       T bad = T(0);
       GTO_UNROLL
       for (int i = 0; i < kB; ++i) bad += finite(x[i]) ? T(0) : T(1);
-      GTO_UNROLL
-      for (int i = 3; i < kB; ++i) {
-        e[0] = gto::fmadd(x[i], r0[i], e[0]);
-        e[1] = gto::fmadd(x[i], x[i], e[1]);
-      }
+      e[0] = x.template segment<3, 4>().dot(r0.template segment<3, 4>());
+      e[1] = x.template segment<3, 4>().squaredNorm();
       if (k > 0) {
-        GTO_UNROLL
-        for (int i = 0; i < 3; ++i) {
-          e[2] = gto::fmadd(x[i], r0[i], e[2]);
-          e[3] = gto::fmadd(x[i], x[i], e[3]);
-        }
+        e[2] = x.template segment<0, 3>().dot(r0.template segment<0, 3>());
+        e[3] = x.template segment<0, 3>().squaredNorm();
         dlOut[k - 1] = x.template segment<0, 3>();
       }
       e[4] = bad;
@@ -1377,11 +1361,7 @@ class DubinsBlockSolver : private DubinsPhiKeep<T, std::is_same<T, float>::value
       Vector<T, 2> e;
       e[0] = knotGradient(k, wk_.lam, false, true, gc);  // cost gradient only
       const T u = wk_.w[k].template ve<3>();
-      T gk = T(0);
-      GTO_UNROLL
-      for (int i = 0; i < 4; ++i) gk = gto::fmadd(gc[i], wk_.dw[k][i], gk);
-      gk = gto::fmadd(-mu / (u + T(1)) + mu / (T(1) - u), wk_.dw[k].template ve<3>(), gk);
-      e[1] = gk;
+      e[1] = gto::fmadd(-mu / (u + T(1)) + mu / (T(1) - u), wk_.dw[k].template ve<3>(), gc.dot(wk_.dw[k]));
       return e;
     });
     return sg[1] + (sg[0] - mu / (h_ - prob_.hMin)) * dh_;
