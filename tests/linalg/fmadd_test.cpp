@@ -1,4 +1,4 @@
-// gto::fmadd and the order of the sums built on it (detail::pairedSum). The kernel and the CPU
+// gto::fmadd and the order of the sums built on it (detail::fusedSum). The kernel and the CPU
 // backends take the same branches only if both sides fuse the same products in the same order;
 // these tests pin that order on the host (the solver's GPU tests compare the device with it).
 #include <gtest/gtest.h>
@@ -26,9 +26,9 @@ TYPED_TEST(Fmadd, RoundsOnce) {
   EXPECT_EQ(product + c, T(0));
 }
 
-// Each product entry, dot and squared norm is the documented pair sum, bit for bit: the pairs
-// fmadd(a_2m, b_2m, a_2m+1 b_2m+1) added left to right, an odd last term fused in.
-TYPED_TEST(Fmadd, ProductsDotsAndNormsArePairSums) {
+// Each product entry, dot and squared norm is the documented chain, bit for bit: the first
+// product rounded, then each further term fused in, left to right.
+TYPED_TEST(Fmadd, ProductsDotsAndNormsAreFusedChains) {
   using T = TypeParam;
   std::mt19937 gen(20261224);
   std::uniform_real_distribution<T> u(T(-2), T(2));
@@ -40,20 +40,21 @@ TYPED_TEST(Fmadd, ProductsDotsAndNormsArePairSums) {
     const gto::Matrix<T, 2, 3> p = l * r;
     for (int i = 0; i < 2; ++i) {
       for (int j = 0; j < 3; ++j) {
-        T s = gto::fmadd(l(i, 0), r(0, j), l(i, 1) * r(1, j));
-        s = s + gto::fmadd(l(i, 2), r(2, j), l(i, 3) * r(3, j));
-        s = s + gto::fmadd(l(i, 4), r(4, j), l(i, 5) * r(5, j));
-        s = gto::fmadd(l(i, 6), r(6, j), s);
+        T s = l(i, 0) * r(0, j);
+        for (int k = 1; k < 7; ++k) s = gto::fmadd(l(i, k), r(k, j), s);
         EXPECT_EQ(p(i, j), s) << "entry (" << i << ", " << j << ")";
       }
     }
     gto::Vector<T, 4> x, y;
     for (int k = 0; k < 4; ++k) x[k] = u(gen), y[k] = u(gen);
     EXPECT_EQ(gto::dot(x, y),
-              gto::fmadd(x[0], y[0], x[1] * y[1]) + gto::fmadd(x[2], y[2], x[3] * y[3]));
+              gto::fmadd(x[3], y[3], gto::fmadd(x[2], y[2], gto::fmadd(x[1], y[1], x[0] * y[0]))));
+    gto::Vector<T, 2> v, w;
+    for (int k = 0; k < 2; ++k) v[k] = u(gen), w[k] = u(gen);
+    EXPECT_EQ(v.dot(w), gto::fmadd(v[1], w[1], v[0] * w[0]));
     gto::Vector<T, 3> z;
     for (int k = 0; k < 3; ++k) z[k] = u(gen);
-    EXPECT_EQ(z.squaredNorm(), gto::fmadd(z[2], z[2], gto::fmadd(z[0], z[0], z[1] * z[1])));
+    EXPECT_EQ(z.squaredNorm(), gto::fmadd(z[2], z[2], gto::fmadd(z[1], z[1], z[0] * z[0])));
     const gto::Matrix<T, 1, 1> one = gto::Matrix<T, 1, 1>(x[0]) * gto::Matrix<T, 1, 1>(y[0]);
     EXPECT_EQ(one(0, 0), x[0] * y[0]);
   }

@@ -1000,7 +1000,7 @@ class DubinsBlockSolver : private DubinsPhiKeep<T, std::is_same<T, float>::value
   }
   /// M times the knot rows of x: a block column from the left neighbour's knot variables.
   /// (Products here and below go through the matrix library, so every sum of products in
-  /// the solver has pairedSum's one order, on the host and the device alike.)
+  /// the solver has fusedSum's one order, on the host and the device alike.)
   GTO_HD_INLINE static BVec couplingTimes(const Coupling& M, const BVec& x) {
     return BVec(M * x.template segment<kW, kC>());
   }

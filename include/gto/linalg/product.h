@@ -1,6 +1,6 @@
 /// @file
 /// Product: matrix-matrix and matrix-vector products, coefficients summed over k at compile
-/// time (in pairs of fused multiply-adds, detail::pairedSum).
+/// time (one product, then fused multiply-adds, detail::fusedSum).
 #pragma once
 
 #include <type_traits>
@@ -22,30 +22,24 @@ using ProductNestedT =
     std::conditional_t<IsCheap<E>::value, NestedT<E>,
                        Matrix<typename E::Scalar, E::kRows, E::kCols>>;
 
-/// sum over k < K of a_k b_k for a Terms type with a<k>() and b<k>(): the pairs
-/// fmadd(a_2m, b_2m, a_2m+1 b_2m+1) summed left to right, an odd last term fused into the sum.
-/// Why pairs and not one chain of fmadds: a chain costs K dependent FMA latencies, where the
-/// pairs cost one multiply, one FMA and K / 2 - 1 adds; that matters in the kernel (latency-
-/// bound) and on CPUs whose adds are faster than their FMAs. Host and device run this same
-/// order, so both round alike.
+/// sum over k < K of a_k b_k for a Terms type with a<k>() and b<k>(): a_0 b_0, then each
+/// further term fused in, left to right: fmadd(a_k, b_k, s). One multiply and K - 1 fused
+/// multiply-adds, the fewest instructions a sum of K products can take. Why not pairs (two
+/// products fused into one add each): pairs shorten one sum's dependency chain, but they cost
+/// K / 2 more instructions, and the kernel's sums come in groups (a product's entries, the
+/// rows of a block) that hide each other's latency, and the pairs' kernel ran longer
+/// (docs/benchmarks.md, nineteenth session). Host and device run this same order, so both
+/// round alike.
 template <typename T, int K, typename Terms, int... m>
-GTO_HD_INLINE T pairedSum(const Terms& t, std::integer_sequence<int, m...>) {
+GTO_HD_INLINE T fusedSum(const Terms& t, std::integer_sequence<int, m...>) {
   static_assert(K >= 1, "gto: a sum of products needs at least one term");
-  T s;
-  if constexpr (K == 1) {
-    s = t.template a<0>() * t.template b<0>();
-  } else {
-    s = gto::fmadd(t.template a<0>(), t.template b<0>(), t.template a<1>() * t.template b<1>());
-    ((s = s + gto::fmadd(t.template a<2 * m + 2>(), t.template b<2 * m + 2>(),
-                         t.template a<2 * m + 3>() * t.template b<2 * m + 3>())),
-     ...);
-    if constexpr (K % 2 == 1) s = gto::fmadd(t.template a<K - 1>(), t.template b<K - 1>(), s);
-  }
+  T s = t.template a<0>() * t.template b<0>();
+  ((s = gto::fmadd(t.template a<m + 1>(), t.template b<m + 1>(), s)), ...);
   return s;
 }
-/// The pair sequence pairedSum<T, K> takes: K / 2 - 1 further pairs after the first.
+/// The sequence fusedSum<T, K> takes: the K - 1 terms after the first.
 template <int K>
-using PairedSumSequence = std::make_integer_sequence<int, (K / 2 > 1 ? K / 2 - 1 : 0)>;
+using FusedSumSequence = std::make_integer_sequence<int, K - 1>;
 
 /// Terms of entry (i, j) of l * r: l(i, k) and r(k, j).
 template <int i, int j, typename L, typename Rt>
@@ -60,11 +54,11 @@ struct ProductTerms {
   GTO_HD_INLINE typename L::Scalar b() const { return r.template coeff<k, j>(); }
 };
 
-/// Entry (i, j) of l * r, summed as pairedSum does.
+/// Entry (i, j) of l * r, summed as fusedSum does.
 template <int i, int j, typename L, typename Rt>
 GTO_HD_INLINE typename L::Scalar productCoeff(const L& l, const Rt& r) {
-  return pairedSum<typename L::Scalar, L::kCols>(ProductTerms<i, j, L, Rt>{l, r},
-                                                 PairedSumSequence<L::kCols>{});
+  return fusedSum<typename L::Scalar, L::kCols>(ProductTerms<i, j, L, Rt>{l, r},
+                                                FusedSumSequence<L::kCols>{});
 }
 
 }  // namespace detail

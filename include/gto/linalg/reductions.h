@@ -1,7 +1,7 @@
 /// @file
 /// Reductions and small helpers: dot, cross, outer, skew, and the members squaredNorm, norm,
 /// normalized, trace, sum, maxAbs. Sums run left to right over entries in row-major order
-/// (dot and squaredNorm: in pairs of fused multiply-adds, detail::pairedSum).
+/// (dot and squaredNorm: one product, then fused multiply-adds, detail::fusedSum).
 #pragma once
 
 #include <utility>
@@ -66,8 +66,8 @@ GTO_HD_INLINE T dot(const ExprBase<A, T, R, C>& a, const ExprBase<B, T2, R2, C2>
   detail::checkSameShape<T, R * C, 1, T2, R2 * C2, 1>();
   detail::checkVectorSize<R, C, R * C>();
   detail::checkVectorSize<R2, C2, R * C>();
-  return detail::pairedSum<T, R * C>(detail::DotTerms<A, B>{a.derived(), b.derived()},
-                                      detail::PairedSumSequence<R * C>{});
+  return detail::fusedSum<T, R * C>(detail::DotTerms<A, B>{a.derived(), b.derived()},
+                                     detail::FusedSumSequence<R * C>{});
 }
 
 /// Cross product a x b of two 3-vectors, evaluated; same shape as a.
@@ -115,8 +115,8 @@ GTO_HD_INLINE Matrix<T, R, C> ExprBase<Derived, T, R, C>::cross(
 }
 template <typename Derived, typename T, int R, int C>
 GTO_HD_INLINE T ExprBase<Derived, T, R, C>::squaredNorm() const {
-  return detail::pairedSum<T, R * C>(detail::SquareTerms<Derived>{derived()},
-                                      detail::PairedSumSequence<R * C>{});
+  return detail::fusedSum<T, R * C>(detail::SquareTerms<Derived>{derived()},
+                                     detail::FusedSumSequence<R * C>{});
 }
 template <typename Derived, typename T, int R, int C>
 GTO_HD_INLINE T ExprBase<Derived, T, R, C>::norm() const {
