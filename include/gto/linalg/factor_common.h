@@ -6,6 +6,7 @@
 
 #include "gto/config.h"
 #include "gto/linalg/matrix.h"
+#include "gto/linalg/scalar_math.h"
 
 /// Unroll for the factorizations' O(N^3) loops: full in device code (constant indices keep
 /// the factors in registers), left to the compiler on the host, where forcing it costs
@@ -56,9 +57,13 @@ GTO_HD_INLINE void forwardSubstitute(const Matrix<T, N, N>& l, const T* invDiag,
   GTO_FACTOR_UNROLL
   for (int i = 0; i < N; ++i) {
     GTO_FACTOR_UNROLL
-    for (int k = 0; k < i; ++k) {
-      GTO_FACTOR_UNROLL
-      for (int j = 0; j < C; ++j) x(i, j) -= l(i, k) * x(k, j);
+    for (int j = 0; j < C; ++j) {
+      if (i > 0) {
+        T s = l(i, 0) * x(0, j);
+        GTO_FACTOR_UNROLL
+        for (int k = 1; k < i; ++k) s = gto::fmadd(l(i, k), x(k, j), s);
+        x(i, j) -= s;
+      }
     }
     if (invDiag != nullptr) {
       GTO_FACTOR_UNROLL
@@ -74,9 +79,13 @@ GTO_HD_INLINE void backSubstituteTransposed(const Matrix<T, N, N>& l, const T* i
   GTO_FACTOR_UNROLL
   for (int i = N - 1; i >= 0; --i) {
     GTO_FACTOR_UNROLL
-    for (int k = i + 1; k < N; ++k) {
-      GTO_FACTOR_UNROLL
-      for (int j = 0; j < C; ++j) x(i, j) -= l(k, i) * x(k, j);
+    for (int j = 0; j < C; ++j) {
+      if (i + 1 < N) {
+        T s = l(i + 1, i) * x(i + 1, j);
+        GTO_FACTOR_UNROLL
+        for (int k = i + 2; k < N; ++k) s = gto::fmadd(l(k, i), x(k, j), s);
+        x(i, j) -= s;
+      }
     }
     if (invDiag != nullptr) {
       GTO_FACTOR_UNROLL
@@ -92,9 +101,13 @@ GTO_HD_INLINE void backSubstitute(const Matrix<T, N, N>& u, const T* invDiag, Ma
   GTO_FACTOR_UNROLL
   for (int i = N - 1; i >= 0; --i) {
     GTO_FACTOR_UNROLL
-    for (int k = i + 1; k < N; ++k) {
-      GTO_FACTOR_UNROLL
-      for (int j = 0; j < C; ++j) x(i, j) -= u(i, k) * x(k, j);
+    for (int j = 0; j < C; ++j) {
+      if (i + 1 < N) {
+        T s = u(i, i + 1) * x(i + 1, j);
+        GTO_FACTOR_UNROLL
+        for (int k = i + 2; k < N; ++k) s = gto::fmadd(u(i, k), x(k, j), s);
+        x(i, j) -= s;
+      }
     }
     const T inv = invDiag != nullptr ? invDiag[i] : u(i, i);
     GTO_FACTOR_UNROLL
