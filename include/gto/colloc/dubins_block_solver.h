@@ -438,6 +438,7 @@ class DubinsBlockSolver : private DubinsPhiKeep<T, std::is_same<T, float>::value
     T mu = prob_.mu0;
     fc_ = 0;
     T deltaLast = T(0);  // last nonzero Hessian regularization
+    bool stalled = false;  // the last line search cut its step to under 1/16
     const T kappaEps = T(10), kappaMu = T(0.2);
     const T muMin = opt_.tol / T(10);
     for (int iter = 0;; ++iter) {
@@ -458,6 +459,16 @@ class DubinsBlockSolver : private DubinsPhiKeep<T, std::is_same<T, float>::value
       }
       if (e0.overall <= opt_.tol && e0.primal <= opt_.primalTol && e0.dual <= opt_.dualTol &&
           e0.comp <= opt_.complTol) {
+        rep.status = EdgeStatus::kConverged;
+        return rep;
+      }
+      // Stalled at the last barrier parameter: the last step was cut to under 1/16 of the
+      // largest, and the iterate is at the acceptable level (as where the line search fails,
+      // below). In float the dual residual has a rounding floor above dualTol on some edges
+      // (4e-4 against 1e-4), and the steps from there only move within it: one such edge of
+      // bench_trajopt's 1,000 took 8 more iterations, most of them long line searches, at the
+      // same cost, and held up its whole batch (docs/benchmarks.md, nineteenth session).
+      if (stalled && mu <= muMin && acceptableLevel(e0)) {
         rep.status = EdgeStatus::kConverged;
         return rep;
       }
@@ -537,6 +548,7 @@ class DubinsBlockSolver : private DubinsPhiKeep<T, std::is_same<T, float>::value
         }
         alpha *= T(0.5);
       }
+      stalled = accepted && alpha < T(0.0625) * alphaMax;
       if (accepted && !ls.fType) addToFilter((T(1) - T(1e-5)) * theta0, phi0 - T(1e-5) * theta0);
       if (!accepted) {
         // Ipopt's "solved to acceptable level": no trial point is accepted, but the iterate
@@ -545,8 +557,7 @@ class DubinsBlockSolver : private DubinsPhiKeep<T, std::is_same<T, float>::value
         // Seen at N = 200 in double: the step is ~1e-11 relative, the dual residual stalls at
         // ~1e-7 from rounding, and the cost is the multi-start optimum to 1e-15. In float it
         // stalls at 1e-4 to 3e-3 (Ipopt checks no unscaled dual residual at that level).
-        if (e0.primal <= opt_.primalTol && e0.dual <= opt_.acceptDualTol &&
-            e0.comp <= opt_.complTol && e0.overall <= kAcceptFactor * opt_.tol) {
+        if (acceptableLevel(e0)) {
           rep.status = EdgeStatus::kConverged;
           return rep;
         }
@@ -576,6 +587,13 @@ class DubinsBlockSolver : private DubinsPhiKeep<T, std::is_same<T, float>::value
   /// Overall error accepted, as a multiple of tol, where the line search can make no progress
   /// (Ipopt: acceptable_tol 1e-6 against tol 1e-8).
   static constexpr T kAcceptFactor = T(1000);
+
+  /// Ipopt's acceptable level: the primal and complementarity tolerances, the dual residual
+  /// within acceptDualTol and the overall error within kAcceptFactor tol.
+  GTO_HD_INLINE bool acceptableLevel(const Errors& e) const {
+    return e.primal <= opt_.primalTol && e.dual <= opt_.acceptDualTol && e.comp <= opt_.complTol &&
+           e.overall <= kAcceptFactor * opt_.tol;
+  }
 
   GTO_HD_INLINE static bool finite(T v) { return v - v == T(0); }
   GTO_HD_INLINE bool fixedVar(int k, int i) const { return i < 3 && (k == 0 || k == n_); }
