@@ -425,4 +425,32 @@ TEST(DubinsSolver, StalledLineSearchAtTheOptimumIsAcceptable) {
   EXPECT_NE(strict[0].status, EdgeStatus::kConverged);
 }
 
+// A float solve whose dual residual sits on its rounding floor ends there. This pair (row 576
+// of the 1,000 pairs the device runs profile) at N = 32 in float: after iteration 1 (overall error
+// 1.29e-4 against tol 1e-4) the last barrier parameter lifts the dual residual to 4.2e-4, where
+// it stays; each line search after that cut its step to 2^-6 .. 2^-17, and the solve ran 10
+// iterations (the last one's line search fifty trial points) to the same cost, while its GPU
+// block held up the batch. Since a step cut to under 1/16 at the last barrier parameter ends a
+// solve at the acceptable level, it stops after 2 (with the substitutions' rounding of
+// 98d2d5e; other roundings take 2 anyway).
+TEST(DubinsSolver, CutStepsOnTheFloatRoundingFloorEndTheSolve) {
+  gto::EdgeQuery q;
+  q.start = {45.475292446452009, 10.305710080864165, 2.7241866495482876};
+  q.goal = {28.111957266399841, 18.909612695707317, 2.718750639657288};
+  const std::vector<gto::DubinsCar> cars{{1.0, 1.0}};
+  gto::SolveOptions opt;
+  opt.intervals = 32;
+  opt.starts = 0;
+  opt.dubinsWarmStart = true;
+  gto::CpuSerialBackend be;
+  const auto dbl = be.solve(std::vector<gto::EdgeQuery>{q}, cars, opt);
+  opt.precision = gto::Precision::kFloat;
+  const auto flt = be.solve(std::vector<gto::EdgeQuery>{q}, cars, opt);
+  ASSERT_EQ(dbl[0].status, EdgeStatus::kConverged);
+  ASSERT_EQ(flt[0].status, EdgeStatus::kConverged) << flt[0].message;
+  EXPECT_LE(flt[0].iterations, 3);
+  EXPECT_NEAR(flt[0].cost, dbl[0].cost, 1e-5 * dbl[0].cost);
+  EXPECT_LE(flt[0].maxDefect, 1e-4);
+}
+
 }  // namespace

@@ -46,10 +46,12 @@ struct Epsilon<double> {
 
 namespace detail {
 
-// The substitutions keep a multiply and a subtract (no gto::fmadd): each entry is a chain over
-// k, and a fused chain puts the FMA's latency on it, where the multiplies run ahead of the
-// subtracts. With fmadd here the CPU solver ran 1.29x longer (AMD EPYC, serial, N = 32 float,
-// eighteenth session); the kernel's gain is in the products and the LU.
+// The substitutions sum each entry's known terms as a fused dot product (l_i0 x_0, then
+// fmadd left to right, as detail::fusedSum) and subtract it once. Why not x_i -= l_ik x_k fused
+// in place: that put the FMA's latency on every step of the entry's chain, where the multiplies
+// had run ahead, and the CPU solver ran 1.29x longer (AMD EPYC, serial, N = 32 float,
+// eighteenth session). The dot form keeps the CPU's time (1.00x) and made the kernel 3.3%
+// faster at N = 32 in float on an H100 (docs/benchmarks.md, nineteenth session).
 
 /// Solves L Y = B in place (L lower triangular; unit diagonal when invDiag is null).
 template <typename T, int N, int C>

@@ -27,9 +27,9 @@ using ProductNestedT =
 /// multiply-adds, the fewest instructions a sum of K products can take. Why not pairs (two
 /// products fused into one add each): pairs shorten one sum's dependency chain, but they cost
 /// K / 2 more instructions, and the kernel's sums come in groups (a product's entries, the
-/// rows of a block) that hide each other's latency, and the pairs' kernel ran longer
-/// (docs/benchmarks.md, nineteenth session). Host and device run this same order, so both
-/// round alike.
+/// rows of a block) that hide each other's latency: on an H100 the pairs' kernel ran 2.6%
+/// longer at N = 32 in float (docs/benchmarks.md, nineteenth session). Host and device run
+/// this same order, so both round alike.
 template <typename T, int K, typename Terms, int... m>
 GTO_HD_INLINE T fusedSum(const Terms& t, std::integer_sequence<int, m...>) {
   static_assert(K >= 1, "gto: a sum of products needs at least one term");
