@@ -465,9 +465,9 @@ class DubinsBlockSolver : private DubinsPhiKeep<T, std::is_same<T, float>::value
       // Stalled at the last barrier parameter: the last step was cut to under 1/16 of the
       // largest, and the iterate is at the acceptable level (as where the line search fails,
       // below). In float the dual residual has a rounding floor above dualTol on some edges
-      // (4e-4 against 1e-4), and the steps from there only move within it: one such edge of
-      // bench_trajopt's 1,000 took 8 more iterations, most of them long line searches, at the
-      // same cost, and held up its whole batch (docs/benchmarks.md, nineteenth session).
+      // (4e-4 against 1e-4), and the steps from there only move within it: one such edge of a
+      // 1,000-edge batch took 8 more iterations, most of them long line searches, at the same
+      // cost, and held up its whole batch (docs/benchmarks.md, nineteenth session).
       if (stalled && mu <= muMin && acceptableLevel(e0)) {
         rep.status = EdgeStatus::kConverged;
         return rep;
