@@ -130,15 +130,30 @@ enum class WordFit : std::uint8_t {
 /// assumes exact normalized inputs; where the poses are far from the origin (|x| >> rho)
 /// their rounding, eps |x| / rho in these units, can put a pair that is really two touching
 /// arcs (a sub-path across an LR or RL junction) outside it.
+/// The sines and cosines of a normalized pair's headings that every word's formulas use.
 template <typename T>
-GTO_HD WordFit dubinsWordSegmentsLoose(DubinsWord w, T d, T alpha, T beta, T loose, T seg[3]) {
+struct DubinsPairTrig {
+  T sa, ca;    ///< sin, cos of alpha
+  T sb, cb;    ///< sin, cos of beta
+  T sab, cab;  ///< sin, cos of alpha - beta
+  /// Of headings alpha and beta; gto::sincos keeps device code free of local memory (see
+  /// sincos.h).
+  GTO_HD_INLINE DubinsPairTrig(T alpha, T beta) {
+    gto::sincos(alpha, &sa, &ca);
+    gto::sincos(beta, &sb, &cb);
+    gto::sincos(alpha - beta, &sab, &cab);
+  }
+};
+
+/// dubinsWordSegmentsLoose with the pair's trigonometry given: dubinsShortestPath takes it
+/// once for the six words (it was 18 sincos an edge, a good part of the CUDA backend's
+/// packing on the host).
+template <typename T>
+GTO_HD WordFit dubinsWordSegmentsLoose(DubinsWord w, T d, T alpha, T beta, const DubinsPairTrig<T>& trig, T loose,
+                                       T seg[3]) {
   const T tol = T(1024) * epsilon<T>() * (T(4) + d * d);
   const T wide = loose > tol ? loose : tol;
-  // gto::sincos keeps device code free of local memory (see sincos.h).
-  T sa, ca, sb, cb, sab, cab;
-  gto::sincos(alpha, &sa, &ca);
-  gto::sincos(beta, &sb, &cb);
-  gto::sincos(alpha - beta, &sab, &cab);
+  const T sa = trig.sa, ca = trig.ca, sb = trig.sb, cb = trig.cb, cab = trig.cab;
   const T twoPi = T(6.283185307179586476925286766559);
   const T shortP2 = T(16) * sqrtEpsilon<T>() * (T(4) + d * d);  // see LSL
   switch (w) {
@@ -214,6 +229,12 @@ GTO_HD WordFit dubinsWordSegmentsLoose(DubinsWord w, T d, T alpha, T beta, T loo
     }
   }
   return WordFit::kNone;
+}
+
+/// dubinsWordSegmentsLoose of one word, its pair's trigonometry taken here.
+template <typename T>
+GTO_HD WordFit dubinsWordSegmentsLoose(DubinsWord w, T d, T alpha, T beta, T loose, T seg[3]) {
+  return dubinsWordSegmentsLoose(w, d, alpha, beta, DubinsPairTrig<T>(alpha, beta), loose, seg);
 }
 
 }  // namespace detail
@@ -321,10 +342,11 @@ GTO_HD DubinsPath<T> dubinsShortestPath(const Vector<T, 3>& a, const Vector<T, 3
                        gto::abs(b.template ve<0>()) + gto::abs(b.template ve<1>())) / rho +
                       gto::abs(a.template ve<2>()) + gto::abs(b.template ve<2>());
   const T loose = detail::epsilon<T>() * (T(1024) + T(16) * magnitude) * (T(4) + d * d);
+  const detail::DubinsPairTrig<T> trig(alpha, beta);
   GTO_UNROLL
   for (int k = 0; k < kDubinsWordCount; ++k) {
     const DubinsWord w = static_cast<DubinsWord>(k);
-    fit[k] = detail::dubinsWordSegmentsLoose(w, d, alpha, beta, loose, segs[k]);
+    fit[k] = detail::dubinsWordSegmentsLoose(w, d, alpha, beta, trig, loose, segs[k]);
     if (fit[k] != detail::WordFit::kExact) continue;
     const T len = segs[k][0] + segs[k][1] + segs[k][2];
     if (!best.valid || len < bestLen) {
