@@ -5,15 +5,23 @@
 // and unpacks the finished ones while the GPU solves those in flight. A batch goes in chunks
 // of about a wave; one that fits in a chunk is one chunk (its packing, a fraction of the
 // solve since the warm start is sampled on the device, no longer pays for cutting it up).
+// The blocks write their results into the slot's pinned host buffer (mapped), each problem
+// with a flag once it is there, and the host unpacks every edge whose flags are set while the
+// chunk's slower edges still run: a chunk's edges end over its whole solve (4.5 iterations on
+// the mean at N = 32 in float, 8 for its slowest), so most of the unpacking is done by the
+// time its last block ends.
 #include "cuda/cuda_backend.h"
 
 #include <cuda_runtime_api.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cstring>
 #include <limits>
 #include <mutex>
+#include <stdexcept>
+#include <thread>
 #include <type_traits>
 #include <utility>
 
@@ -36,9 +44,11 @@ std::size_t alignUp(std::size_t v) { return (v + 255) / 256 * 256; }
 struct Slot {
   cudaStream_t stream = nullptr;
   cudaEvent_t done = nullptr;
-  cudaEvent_t begin = nullptr;  // timed: from the upload to the download's end
-  PinnedBuffer hIn, hOut;
-  DeviceBuffer dIn, dOut, dWork;
+  cudaEvent_t begin = nullptr;  // timed: from the upload to the kernel's end
+  PinnedBuffer hIn;
+  PinnedBuffer hOut;  // written by the kernel (mapped host memory), read as its flags are set
+  DeviceBuffer dIn, dWork;
+  unsigned long long epoch = 0;  // the flags' value for the chunk in flight
   std::size_t edgeBegin = 0, edgeEnd = 0;
   std::vector<std::size_t> first;  // first problem of each edge of the chunk (npos: bad)
   int count = 0;
@@ -65,8 +75,9 @@ constexpr std::size_t kMaxChunkBytes = std::size_t(128) << 20;
 /// Edges a packing or unpacking thread takes at least (an edge is one to two microseconds,
 /// waking a thread of the pool a few).
 constexpr std::size_t kMinEdgesPerThread = 32;
-/// Edges a thread checks at least (a check is some tens of nanoseconds).
-constexpr std::size_t kMinChecksPerThread = 2048;
+/// Edges a thread checks at least (a check is some tens of nanoseconds: 60 us for 1,000 edges
+/// on one thread here, a fifth of their packing; waking the spinning pool costs a few).
+constexpr std::size_t kMinChecksPerThread = 128;
 
 double msSince(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
@@ -78,14 +89,16 @@ double msSince(std::chrono::steady_clock::time_point t0) {
 template <typename T>
 struct ChunkLayout {
   std::size_t problems = 0, wIn = 0, inBytes = 0;  // in: problems, then knots
-  std::size_t wOut = 0, results = 0, defects = 0, outBytes = 0;  // out: knots, results, defects
+  // out: knots, results, defects, flags
+  std::size_t wOut = 0, results = 0, defects = 0, done = 0, outBytes = 0;
   ChunkLayout(std::size_t count, int n) {
     const std::size_t knots = count * std::size_t(n + 1) * sizeof(Vector<T, 4>);
     wIn = alignUp(count * sizeof(cuda::DubinsKernelProblem<T>));
     inBytes = alignUp(wIn + knots);
     results = alignUp(knots);
     defects = alignUp(results + count * sizeof(DubinsBlockResult<T>));
-    outBytes = alignUp(defects + count * sizeof(DubinsDefectMax));
+    done = alignUp(defects + count * sizeof(DubinsDefectMax));
+    outBytes = alignUp(done + count * sizeof(unsigned long long));
   }
 };
 
@@ -111,6 +124,7 @@ struct CudaBackend::Impl {
   std::vector<unsigned char> scaleCache, fracCache;  // what dScale and dFrac hold
   CudaSolveTimings timings;
   std::vector<int> startsOf;  // the batch's starts an edge, 0 for a bad one (reused)
+  unsigned long long epoch = 0;  // the last chunk's flag value (one more each chunk)
   /// The last launch shape and what it was for: a shape takes five driver calls, and a
   /// planner's calls all have the same one.
   struct ShapeKey {
@@ -298,32 +312,86 @@ void CudaBackend::Impl::solve(Span<const EdgeQuery> edges, Span<const DubinsCar>
   uploadCached(dFrac, fracCache, frac.data(), frac.size() * sizeof(T));
   const T* fracDev = reinterpret_cast<const T*>(dFrac.data());
 
-  auto finish = [&](Slot& slot) {
-    if (!slot.busy) return;
-    const auto tWait = std::chrono::steady_clock::now();
-    GTO_CUDA_CHECK(cudaEventSynchronize(slot.done));
-    timings.waitMs += msSince(tWait);
-    slot.busy = false;
-    float gpuMs = 0;
-    if (slot.count > 0) GTO_CUDA_CHECK(cudaEventElapsedTime(&gpuMs, slot.begin, slot.done));
-    timings.gpuMs += gpuMs;
-    const auto t0 = std::chrono::steady_clock::now();
-    const ChunkLayout<T> lay(std::size_t(slot.count), n);
+  // One edge into out[i] from its problems' results in the slot's host buffer.
+  auto unpack = [&](const Slot& slot, const ChunkLayout<T>& lay, std::size_t i) {
     const auto* wOut = reinterpret_cast<const Vector<T, 4>*>(slot.hOut.data() + lay.wOut);
     const auto* res = reinterpret_cast<const DubinsBlockResult<T>*>(slot.hOut.data() + lay.results);
     const auto* defects = reinterpret_cast<const DubinsDefectMax*>(slot.hOut.data() + lay.defects);
-    parallelFor(slot.edgeBegin, slot.edgeEnd, kMinEdgesPerThread, [&](std::size_t i) {
-      const std::size_t first = slot.first[i - slot.edgeBegin];
-      out[i] = solveDubinsEdgeFrom<T>(edges[i], cars, opt, [&](int s, const DubinsNlp<T>&, DubinsPoint<T>& xs) {
-        const std::size_t p = first + std::size_t(s);
-        xs.w.assign(wOut + p * std::size_t(n + 1), wOut + (p + 1) * std::size_t(n + 1));
-        xs.h = res[p].h;
-        DubinsSolveReport rep = dubinsReport(res[p]);
-        rep.defects = defects[p];
-        return rep;
-      });
+    const std::size_t first = slot.first[i - slot.edgeBegin];
+    out[i] = solveDubinsEdgeFrom<T>(edges[i], cars, opt, [&](int s, const DubinsNlp<T>&, DubinsPoint<T>& xs) {
+      const std::size_t p = first + std::size_t(s);
+      xs.w.assign(wOut + p * std::size_t(n + 1), wOut + (p + 1) * std::size_t(n + 1));
+      xs.h = res[p].h;
+      DubinsSolveReport rep = dubinsReport(res[p]);
+      rep.defects = defects[p];
+      return rep;
     });
-    timings.unpackMs += msSince(t0);
+  };
+
+  // Unpacks a chunk's edges as their flags come: the calling thread watches the chunk's
+  // event (its end, or an error), the pool's threads each sweep their share of the edges
+  // until every one is unpacked or the chunk has ended.
+  auto finish = [&](Slot& slot) {
+    if (!slot.busy) return;
+    const auto tWait = std::chrono::steady_clock::now();
+    const ChunkLayout<T> lay(std::size_t(slot.count), n);
+    const auto* done = reinterpret_cast<const unsigned long long*>(slot.hOut.data() + lay.done);
+    const std::size_t edgeCount = slot.edgeEnd - slot.edgeBegin;
+    auto ready = [&](std::size_t i) {
+      const std::size_t first = slot.first[i - slot.edgeBegin];
+      if (first == kNoProblem) return true;  // a bad edge: its status needs no result
+      for (int s = 0; s < startsOf[i]; ++s)
+        if (__atomic_load_n(done + first + std::size_t(s), __ATOMIC_ACQUIRE) != slot.epoch) return false;
+      return true;
+    };
+    std::atomic<bool> ended{false};
+    std::atomic<std::size_t> missing{0};
+    cudaError_t status = cudaSuccess;
+    auto tEnd = tWait;
+    const std::size_t hw = std::max(1u, std::thread::hardware_concurrency());
+    const std::size_t sweepers = std::clamp<std::size_t>(edgeCount / kMinEdgesPerThread, 1, std::max<std::size_t>(hw, 2) - 1);
+    parallelFor(0, sweepers + 1, 1, [&](std::size_t w) {
+      if (w == 0) {
+        cudaError_t st;
+        while ((st = cudaEventQuery(slot.done)) == cudaErrorNotReady) detail::spinPause();
+        status = st;
+        tEnd = std::chrono::steady_clock::now();
+        ended.store(true, std::memory_order_release);
+        return;
+      }
+      std::vector<std::size_t> pending;
+      pending.reserve(edgeCount / sweepers + 1);
+      for (std::size_t i = slot.edgeBegin + (w - 1) * edgeCount / sweepers; i < slot.edgeBegin + w * edgeCount / sweepers; ++i)
+        pending.push_back(i);
+      for (;;) {
+        // Read before the sweep: once the chunk has ended, every flag it sets is set.
+        const bool over = ended.load(std::memory_order_acquire);
+        std::size_t keep = 0;
+        for (const std::size_t i : pending) {
+          if (ready(i))
+            unpack(slot, lay, i);
+          else
+            pending[keep++] = i;
+        }
+        pending.resize(keep);
+        if (keep == 0) return;
+        if (over) {
+          missing += keep;
+          return;
+        }
+        detail::spinPause();
+      }
+    });
+    detail::cudaCheck(status, "cudaEventQuery (the end of a chunk)", __FILE__, __LINE__);
+    slot.busy = false;
+    if (missing.load() != 0)
+      throw std::logic_error("CUDA backend: a chunk ended without the results of " + std::to_string(missing.load()) +
+                             " edges");
+    float gpuMs = 0;
+    if (slot.count > 0) GTO_CUDA_CHECK(cudaEventElapsedTime(&gpuMs, slot.begin, slot.done));
+    timings.gpuMs += gpuMs;
+    timings.waitMs += std::chrono::duration<double, std::milli>(tEnd - tWait).count();
+    timings.unpackMs += msSince(tEnd);
   };
 
   std::size_t e = 0;
@@ -353,7 +421,9 @@ void CudaBackend::Impl::solve(Span<const EdgeQuery> edges, Span<const DubinsCar>
     slot.hIn.reserve(lay.inBytes);
     slot.hOut.reserve(lay.outBytes);
     slot.dIn.reserve(lay.inBytes);
-    slot.dOut.reserve(lay.outBytes);
+    // Flags at 0 (the buffer may hold another backend's epochs), the chunk's value after.
+    if (count > 0) std::memset(slot.hOut.data() + lay.done, 0, count * sizeof(unsigned long long));
+    slot.epoch = ++epoch;
     auto* prob = reinterpret_cast<cuda::DubinsKernelProblem<T>*>(slot.hIn.data() + lay.problems);
     auto* wIn = reinterpret_cast<Vector<T, 4>*>(slot.hIn.data() + lay.wIn);
     parallelFor(e, end, kMinEdgesPerThread, [&](std::size_t i) {
@@ -385,8 +455,16 @@ void CudaBackend::Impl::solve(Span<const EdgeQuery> edges, Span<const DubinsCar>
     a.scale = scaleDev;
     a.problems = reinterpret_cast<const cuda::DubinsKernelProblem<T>*>(slot.dIn.data() + lay.problems);
     a.wIn = reinterpret_cast<const Vector<T, 4>*>(slot.dIn.data() + lay.wIn);
-    a.wOut = reinterpret_cast<Vector<T, 4>*>(slot.dOut.data() + lay.wOut);
-    a.results = reinterpret_cast<DubinsBlockResult<T>*>(slot.dOut.data() + lay.results);
+    // The host buffer's address on the device (the same one where addressing is unified).
+    void* mapped = nullptr;
+    GTO_CUDA_CHECK(cudaHostGetDevicePointer(&mapped, slot.hOut.data(), 0));
+    auto* dOut = static_cast<unsigned char*>(mapped);
+    a.wOut = reinterpret_cast<Vector<T, 4>*>(dOut + lay.wOut);
+    a.results = reinterpret_cast<DubinsBlockResult<T>*>(dOut + lay.results);
+    cuda::DubinsKernelReport report;
+    report.defects = reinterpret_cast<DubinsDefectMax*>(dOut + lay.defects);
+    report.done = reinterpret_cast<unsigned long long*>(dOut + lay.done);
+    report.epoch = slot.epoch;
     if (!shape.shared) {
       slot.dWork.reserve(std::min(resident, count) * shape.workBytes);
       a.globalWork = slot.dWork.data();
@@ -398,9 +476,7 @@ void CudaBackend::Impl::solve(Span<const EdgeQuery> edges, Span<const DubinsCar>
     if (slot.deviceKnots)
       cuda::launchDubinsWarmKnots<T>(a, fracDev, reinterpret_cast<Vector<T, 4>*>(slot.dIn.data() + lay.wIn),
                                      slot.stream);
-    cuda::launchDubinsKernel<T>(a, shape, slot.stream);
-    cuda::launchDubinsDefects<T>(a, reinterpret_cast<DubinsDefectMax*>(slot.dOut.data() + lay.defects), slot.stream);
-    GTO_CUDA_CHECK(cudaMemcpyAsync(slot.hOut.data(), slot.dOut.data(), lay.outBytes, cudaMemcpyDeviceToHost, slot.stream));
+    cuda::launchDubinsKernel<T>(a, shape, slot.stream, report);
     GTO_CUDA_CHECK(cudaEventRecord(slot.done, slot.stream));
     slot.busy = true;
   }

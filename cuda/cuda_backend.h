@@ -37,9 +37,11 @@ struct CudaKernelInfo {
 /// parts overlap, and so do the chunks on the GPU, so they may add up to more than the wall time).
 struct CudaSolveTimings {
   double packMs = 0;    ///< host: checks and initial guesses into the pinned buffers
-  double gpuMs = 0;     ///< device: upload, kernel and download (CUDA events)
-  double unpackMs = 0;  ///< host: best start per edge, physical units, trajectories
-  double waitMs = 0;    ///< host: blocked until a chunk's download is done
+  double gpuMs = 0;     ///< device: upload, warm knots and kernel, which writes the results to the host (CUDA events)
+  /// host: unpacking (best start per edge, physical units, trajectories) after a chunk's end:
+  /// what its solve did not hide
+  double unpackMs = 0;
+  double waitMs = 0;    ///< host: from the start of a chunk's unpacking to its end, unpacking its finished edges
   double totalMs = 0;   ///< the whole call, from entry to return
 };
 

@@ -15,6 +15,32 @@ namespace gto::cuda {
 
 namespace {
 
+/// The defect maxima of a solution (knots w, interval length h, scales or null), on thread 0;
+/// thread t takes intervals t, t + blockDim.x, ... (dubinsLaneDefects), a warp's lanes meet
+/// by shuffles and the warps' maxima in scratch (one entry a warp that has intervals; a
+/// maximum is the same in any order, so this is the host's walk along the knots).
+/// blockDim.x is a multiple of 32. Ends with the block's threads apart: the caller syncs.
+template <typename T>
+__device__ __noinline__ DubinsDefectMax blockDefects(const Vector<T, 4>* w, int n, T h, const T* scale, DubinsDefectMax* scratch) {
+  const int t = int(threadIdx.x), lane = t & 31, warp = t >> 5;
+  DubinsDefectMax d = dubinsLaneDefects(w, n, h, scale, t, int(blockDim.x));
+  for (int o = 16; o > 0; o /= 2) {
+    DubinsDefectMax other;
+    other.position = __shfl_xor_sync(0xffffffffu, d.position, o);
+    other.heading = __shfl_xor_sync(0xffffffffu, d.heading, o);
+    d = dubinsDefectMerge(d, other);
+  }
+  // Warps whose lanes have no interval hold zeros, the maxima's start: left out.
+  const int warps = (min(int(blockDim.x), n) + 31) / 32;
+  if (warps > 1) {
+    if (lane == 0 && warp < warps) scratch[warp] = d;
+    __syncthreads();
+    if (t == 0)
+      for (int k = 1; k < warps; ++k) d = dubinsDefectMerge(d, scratch[k]);
+  }
+  return d;
+}
+
 /// At most 256 threads (dubinsBlockThreads' cap) and one block per SM at least: lets ptxas
 /// budget 255 registers a thread (with only the first bound it capped float at 128 and
 /// spilled). No instantiation has a stack frame, and the resources ctest keeps it so.
@@ -29,7 +55,7 @@ namespace {
 /// Double keeps the generic kernel: addressing shared memory only, ptxas gives it a 16-byte
 /// stack frame at 255 registers (global memory only, 104 bytes).
 template <typename T, bool kSharedOnly>
-__global__ void __launch_bounds__(256, 1) dubinsSolveKernel(const DubinsKernelArgs<T> a) {
+__global__ void __launch_bounds__(256, 1) dubinsSolveKernel(const DubinsKernelArgs<T> a, const DubinsKernelReport r) {
   extern __shared__ __align__(16) unsigned char smem[];
   unsigned char* base = smem;
   if constexpr (!kSharedOnly) {
@@ -56,7 +82,19 @@ __global__ void __launch_bounds__(256, 1) dubinsSolveKernel(const DubinsKernelAr
     const DubinsBlockResult<T> res = solver.solve(head.h0);
     Vector<T, 4>* wout = a.wOut + std::size_t(p) * (n + 1);
     ex.forEach(n + 1, [&](int k) { wout[k] = wk.w[k]; });
+    if (r.defects != nullptr) {
+      // dw is dead once the solve is over: the warps' maxima meet there.
+      const DubinsDefectMax d = blockDefects(wk.w, n, res.h, a.scale, reinterpret_cast<DubinsDefectMax*>(wk.dw));
+      if (threadIdx.x == 0) r.defects[p] = d;
+    }
     if (threadIdx.x == 0) a.results[p] = res;
+    if (r.done != nullptr) {
+      // Each thread's writes reach the host before the barrier; the flag after it.
+      __threadfence_system();
+      __syncthreads();
+      if (threadIdx.x == 0) *reinterpret_cast<volatile unsigned long long*>(r.done + p) = r.epoch;
+    }
+    __syncthreads();  // the next problem overwrites wk.w (and dw), which the defects read
   }
 }
 
@@ -74,25 +112,7 @@ __global__ void dubinsWarmKnotsKernel(const DubinsKernelArgs<T> a, const T* frac
   wIn[t] = dubinsWarmStartKnot(sampler, k, a.n, frac, pr.head.start, pr.head.goal);
 }
 
-/// Problem p's defects on warp p: lane l takes intervals l, l + 32, ...; the maxima meet by
-/// shuffles (a maximum is the same in any order).
-template <typename T>
-__global__ void dubinsDefectsKernel(const DubinsKernelArgs<T> a, DubinsDefectMax* defects) {
-  const std::size_t p = (std::size_t(blockIdx.x) * blockDim.x + threadIdx.x) / 32;
-  const int lane = int(threadIdx.x % 32);
-  if (p >= std::size_t(a.count)) return;  // whole warps: blockDim.x is a multiple of 32
-  const int n = a.n;
-  DubinsDefectMax d = dubinsLaneDefects(a.wOut + p * (std::size_t(n) + 1), n, a.results[p].h, a.scale, lane, 32);
-  for (int o = 16; o > 0; o /= 2) {
-    DubinsDefectMax other;
-    other.position = __shfl_xor_sync(0xffffffffu, d.position, o);
-    other.heading = __shfl_xor_sync(0xffffffffu, d.heading, o);
-    d = dubinsDefectMerge(d, other);
-  }
-  if (lane == 0) defects[p] = d;
-}
-
-/// Threads a block of the two small kernels.
+/// Threads a block of the warm knots' kernel.
 constexpr int kSmallKernelThreads = 128;
 
 /// The kernel a launch of T runs: float's shared-only one where the workspace is in shared
@@ -165,7 +185,8 @@ DubinsKernelShape dubinsKernelShape(int n, int filterCap, int threads, bool glob
 }
 
 template <typename T>
-void launchDubinsKernel(const DubinsKernelArgs<T>& a, const DubinsKernelShape& shape, cudaStream_t stream) {
+void launchDubinsKernel(const DubinsKernelArgs<T>& a, const DubinsKernelShape& shape, cudaStream_t stream,
+                        const DubinsKernelReport& report) {
   if (a.count <= 0) return;
   int grid = a.count;
   if (!shape.shared) {
@@ -181,7 +202,7 @@ void launchDubinsKernel(const DubinsKernelArgs<T>& a, const DubinsKernelShape& s
   // queued, not while it runs).
   const std::lock_guard<std::mutex> turn(smemLimitMutex);
   setKernelMemoryFor<T>(shape);
-  kernelFor<T>(shape.shared)<<<grid, shape.threads, shape.shared ? shape.workBytes : 0, stream>>>(a);
+  kernelFor<T>(shape.shared)<<<grid, shape.threads, shape.shared ? shape.workBytes : 0, stream>>>(a, report);
   GTO_CUDA_CHECK(cudaGetLastError());
 #if defined(GTO_PHASE_PROFILE)
   writePhaseProfile(stream);
@@ -197,24 +218,15 @@ void launchDubinsWarmKnots(const DubinsKernelArgs<T>& a, const T* frac, Vector<T
   GTO_CUDA_CHECK(cudaGetLastError());
 }
 
-template <typename T>
-void launchDubinsDefects(const DubinsKernelArgs<T>& a, DubinsDefectMax* defects, cudaStream_t stream) {
-  if (a.count <= 0) return;
-  const std::size_t threads = std::size_t(a.count) * 32;
-  const unsigned grid = unsigned((threads + kSmallKernelThreads - 1) / kSmallKernelThreads);
-  dubinsDefectsKernel<T><<<grid, kSmallKernelThreads, 0, stream>>>(a, defects);
-  GTO_CUDA_CHECK(cudaGetLastError());
-}
-
 template DubinsKernelShape dubinsKernelShape<double>(int, int, int, bool);
 template DubinsKernelShape dubinsKernelShape<float>(int, int, int, bool);
-template void launchDubinsKernel<double>(const DubinsKernelArgs<double>&, const DubinsKernelShape&, cudaStream_t);
-template void launchDubinsKernel<float>(const DubinsKernelArgs<float>&, const DubinsKernelShape&, cudaStream_t);
+template void launchDubinsKernel<double>(const DubinsKernelArgs<double>&, const DubinsKernelShape&, cudaStream_t,
+                                         const DubinsKernelReport&);
+template void launchDubinsKernel<float>(const DubinsKernelArgs<float>&, const DubinsKernelShape&, cudaStream_t,
+                                        const DubinsKernelReport&);
 template void launchDubinsWarmKnots<double>(const DubinsKernelArgs<double>&, const double*, Vector<double, 4>*,
                                             cudaStream_t);
 template void launchDubinsWarmKnots<float>(const DubinsKernelArgs<float>&, const float*, Vector<float, 4>*,
                                            cudaStream_t);
-template void launchDubinsDefects<double>(const DubinsKernelArgs<double>&, DubinsDefectMax*, cudaStream_t);
-template void launchDubinsDefects<float>(const DubinsKernelArgs<float>&, DubinsDefectMax*, cudaStream_t);
 
 }  // namespace gto::cuda

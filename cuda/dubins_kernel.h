@@ -36,6 +36,17 @@ struct DubinsKernelArgs {
   std::size_t slotBytes = 0;                   ///< workspace bytes per block
 };
 
+/// What a launch reports as each problem ends, beyond a.wOut and a.results (a kernel argument
+/// of its own: three more fields in DubinsKernelArgs took double's kernel, at 254 registers,
+/// into a 64-byte stack frame).
+struct DubinsKernelReport {
+  DubinsDefectMax* defects = nullptr;  ///< a.count defect maxima (dubinsLaneDefects), or null: not computed
+  /// Per problem, set to epoch once its knots, result and defects are written (and visible to
+  /// the host, where they are mapped host memory), or null: no flags.
+  unsigned long long* done = nullptr;
+  unsigned long long epoch = 0;  ///< the value done[p] gets
+};
+
 /// How a launch for (T, n, filterCap) is shaped on the current device.
 struct DubinsKernelShape {
   int threads = 0;              ///< threads per block
@@ -58,15 +69,14 @@ DubinsKernelShape dubinsKernelShape(int n, int filterCap, int threads = 0, bool 
 template <typename T>
 void launchDubinsWarmKnots(const DubinsKernelArgs<T>& a, const T* frac, Vector<T, 4>* wIn, cudaStream_t stream);
 
-/// The a.count solutions' defects in double from a.wOut and a.results' h (a warp a problem),
-/// into defects: what the host's unpacking would otherwise recompute.
-template <typename T>
-void launchDubinsDefects(const DubinsKernelArgs<T>& a, DubinsDefectMax* defects, cudaStream_t stream);
-
 /// Launches the kernel for a.count problems on stream with shape (the kernel's shared-memory
 /// limit set to the shape's; grid chosen here:
-/// one block per problem with shared workspace, resident blocks otherwise).
+/// one block per problem with shared workspace, resident blocks otherwise). Each block ends a
+/// problem by writing its knots and result, its defects in double (report.defects), then its
+/// flag (report.done): with the outputs in mapped host memory, each problem reaches the host
+/// as it ends, and the host unpacks the edges that are done while the others still run.
 template <typename T>
-void launchDubinsKernel(const DubinsKernelArgs<T>& a, const DubinsKernelShape& shape, cudaStream_t stream);
+void launchDubinsKernel(const DubinsKernelArgs<T>& a, const DubinsKernelShape& shape, cudaStream_t stream,
+                        const DubinsKernelReport& report = DubinsKernelReport());
 
 }  // namespace gto::cuda

@@ -319,10 +319,11 @@ void download(std::vector<V>& v, const gto::cuda::DeviceBuffer& d) {
   ASSERT_EQ(cudaMemcpy(v.data(), d.data(), v.size() * sizeof(V), cudaMemcpyDeviceToHost), cudaSuccess);
 }
 
-// The two small kernels against the host code they stand in for, bit for bit: the warm starts'
-// knots sampled on the device are buildEdgeStart's (the other starts' knots, the host's,
-// untouched), and the defect maxima computed on the device give the maxDefect of the host's
-// walk along the same knots (here the starts' own knots, which have real defects, one with a NaN).
+// The device's parts of the host code, bit for bit: the warm starts' knots sampled on the
+// device are buildEdgeStart's (the other starts' knots, the host's, untouched), and the defect
+// maxima that the solve kernel computes at its end give the maxDefect of the host's walk along
+// the knots it returns (here the starts' own, which have real defects, one with a NaN; at N =
+// 200 a block has several warps).
 template <typename T>
 void warmKnotsAndDefectsOnTheDevice(int n, bool graded) {
   auto qs = gto::test::randomPairs(300, 99u + unsigned(n), 2.0);
@@ -337,7 +338,6 @@ void warmKnotsAndDefectsOnTheDevice(int n, bool graded) {
   const std::size_t knots = std::size_t(n) + 1;
   std::vector<gto::cuda::DubinsKernelProblem<T>> probs;
   std::vector<gto::Vector<T, 4>> w, ref;
-  std::vector<gto::DubinsBlockResult<T>> results;
   std::vector<std::size_t> edgeOf;
   for (std::size_t i = 0; i < qs.size(); ++i) {
     for (int s = 0; s < gto::edgeStartCount(qs[i], opt); ++s) {
@@ -350,13 +350,10 @@ void warmKnotsAndDefectsOnTheDevice(int n, bool graded) {
       gto::DubinsPoint<T> x;
       gto::buildEdgeStart(qs[i], kCars[qs[i].car], opt, s, &nlp, &x);
       ref.insert(ref.end(), x.w.begin(), x.w.end());
-      gto::DubinsBlockResult<T> r;
-      r.h = x.h;
-      results.push_back(r);
       edgeOf.push_back(i);
     }
   }
-  gto::cuda::DeviceBuffer dProb, dW, dFrac, dScale, dRes, dDef;
+  gto::cuda::DeviceBuffer dProb, dW, dFrac, dScale;
   upload(dProb, probs);
   upload(dW, w);
   upload(dFrac, frac);
@@ -375,26 +372,56 @@ void warmKnotsAndDefectsOnTheDevice(int n, bool graded) {
     for (int c = 0; c < 4; ++c)
       ASSERT_EQ(std::memcmp(&got[k][c], &ref[k][c], sizeof(T)), 0)
           << "n " << n << " problem " << k / knots << " knot " << k % knots << ": " << got[k][c] << " vs " << ref[k][c];
-  // The defects of these knots; one knot of problem 5 not a number.
+  // The solve kernel's defects, of the knots it returns, stopped before its first step
+  // (maxIterations 0): these are the starts' own knots (with real defects), one of problem 5's
+  // not a number. Its flags say every problem is there.
   ref[5 * knots + knots / 2][0] = std::numeric_limits<T>::quiet_NaN();
   upload(dW, ref);
-  upload(dRes, results);
+  gto::DubinsBlockOptions<T> bopt = gto::dubinsBlockOptions<T>(opt);
+  bopt.maxIterations = 0;
+  a.opt = bopt;
+  a.cost = opt.cost;
+  a.wIn = dKnots;
+  gto::cuda::DeviceBuffer dOut, dRes, dDef, dDone, dWork;
+  dOut.reserve(ref.size() * sizeof(gto::Vector<T, 4>));
+  dRes.reserve(probs.size() * sizeof(gto::DubinsBlockResult<T>));
   dDef.reserve(probs.size() * sizeof(gto::DubinsDefectMax));
-  a.wOut = dKnots;
+  dDone.reserve(probs.size() * sizeof(unsigned long long));
+  ASSERT_EQ(cudaMemset(dDone.data(), 0, probs.size() * sizeof(unsigned long long)), cudaSuccess);
+  a.wOut = reinterpret_cast<gto::Vector<T, 4>*>(dOut.data());
   a.results = reinterpret_cast<gto::DubinsBlockResult<T>*>(dRes.data());
-  gto::cuda::launchDubinsDefects<T>(a, reinterpret_cast<gto::DubinsDefectMax*>(dDef.data()), nullptr);
+  // The graded case in the global workspace: fewer blocks than problems, each taking several.
+  const gto::cuda::DubinsKernelShape shape = gto::cuda::dubinsKernelShape<T>(n, bopt.filterCap, 0, graded);
+  if (!shape.shared) {
+    dWork.reserve(probs.size() * shape.workBytes);
+    a.globalWork = dWork.data();
+    a.slotBytes = shape.workBytes;
+  }
+  gto::cuda::DubinsKernelReport report;
+  report.defects = reinterpret_cast<gto::DubinsDefectMax*>(dDef.data());
+  report.done = reinterpret_cast<unsigned long long*>(dDone.data());
+  report.epoch = 77;
+  gto::cuda::launchDubinsKernel<T>(a, shape, nullptr, report);
   ASSERT_EQ(cudaDeviceSynchronize(), cudaSuccess);
+  std::vector<gto::Vector<T, 4>> kernelW(ref.size());
+  std::vector<gto::DubinsBlockResult<T>> kernelRes(probs.size());
   std::vector<gto::DubinsDefectMax> defects(probs.size());
+  std::vector<unsigned long long> flags(probs.size());
+  download(kernelW, dOut);
+  download(kernelRes, dRes);
   download(defects, dDef);
+  download(flags, dDone);
   int positive = 0;
   for (std::size_t p = 0; p < probs.size(); ++p) {
+    ASSERT_EQ(flags[p], 77u) << "n " << n << " problem " << p;
+    EXPECT_EQ(kernelRes[p].iterations, 0);
     const gto::EdgeQuery& q = qs[edgeOf[p]];
     gto::SolveOptions one = opt;  // problem p as its edge's only start
     one.starts = 0;
     auto from = [&](bool given) {
       return gto::solveDubinsEdgeFrom<T>(q, kCars, one, [&](int, const gto::DubinsNlp<T>&, gto::DubinsPoint<T>& x) {
-        x.w.assign(ref.begin() + std::ptrdiff_t(p * knots), ref.begin() + std::ptrdiff_t((p + 1) * knots));
-        x.h = results[p].h;
+        x.w.assign(kernelW.begin() + std::ptrdiff_t(p * knots), kernelW.begin() + std::ptrdiff_t((p + 1) * knots));
+        x.h = kernelRes[p].h;
         gto::DubinsSolveReport rep;
         rep.status = gto::EdgeStatus::kConverged;
         if (given) rep.defects = defects[p];
@@ -408,6 +435,7 @@ void warmKnotsAndDefectsOnTheDevice(int n, bool graded) {
     positive += device.maxDefect > 0;
   }
   EXPECT_GT(positive, int(probs.size()) / 2) << "the guesses' defects are real";
+  EXPECT_TRUE(std::isnan(kernelW[5 * knots + knots / 2][0])) << "the kernel returned what it read";
 }
 
 TEST(CudaBackend, WarmKnotsAndDefectsOnTheDeviceAreTheHosts) {
