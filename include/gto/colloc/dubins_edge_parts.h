@@ -178,9 +178,6 @@ GTO_HD_INLINE DubinsDefectMax dubinsLaneDefects(const Vector<T, 4>* w, int n, T 
                                                 int lanes) {
   DubinsDefectMax d;
   d.position = d.heading = 0.0;
-#if defined(__CUDA_ARCH__)
-#pragma unroll 1  // in the solver kernel's tail: unrolled, it took double's kernel into spills
-#endif
   for (int j = lane; j < n; j += lanes) {
     const T hj = scale != nullptr ? scale[j] * h : h;
     const Vector<double, kDubinsLocalVars> z = dubinsDoubleInterval(w[j], w[j + 1], hj);
