@@ -453,4 +453,39 @@ TEST(DubinsSolver, CutStepsOnTheFloatRoundingFloorEndTheSolve) {
   EXPECT_LE(flt[0].maxDefect, 1e-4);
 }
 
+// Edges whose line search fails above the last barrier parameter, in float: the barrier
+// problem is solved as far as float allows (its error stays above kappaEps mu, so mu would not
+// move), and the solve goes on with the next barrier parameter instead of failing. Rows 2830
+// and 8 of the twentieth session's 3,000 pairs (seeds 11, 12, 13): at N = 200 the first failed
+// at iteration 10, at N = 1024 the second at iteration 5, cost 2.7e-3 above double's.
+TEST(DubinsSolver, AStalledBarrierProblemMovesToTheNextBarrierParameter) {
+  struct Case {
+    int n;
+    gto::EdgeQuery q;
+  };
+  std::vector<Case> cases(2);
+  cases[0].n = 200;
+  cases[0].q.start = {67.099233845720633, 24.68375482824759, -1.1316777041608166};
+  cases[0].q.goal = {63.998467718043003, 21.38886973823104, -2.5076336261297865};
+  cases[1].n = 1024;
+  cases[1].q.start = {62.402984481084211, 33.231425178771488, -2.6702898618670403};
+  cases[1].q.goal = {56.88460991628461, 39.739705150938811, -0.88348785463921553};
+  const std::vector<gto::DubinsCar> cars{{1.0, 1.0}};
+  gto::CpuSerialBackend be;
+  for (const Case& c : cases) {
+    gto::SolveOptions opt;
+    opt.intervals = c.n;
+    opt.starts = 0;
+    opt.dubinsWarmStart = true;
+    const auto dbl = be.solve(std::vector<gto::EdgeQuery>{c.q}, cars, opt);
+    opt.precision = gto::Precision::kFloat;
+    const auto flt = be.solve(std::vector<gto::EdgeQuery>{c.q}, cars, opt);
+    ASSERT_EQ(dbl[0].status, EdgeStatus::kConverged) << "N = " << c.n;
+    ASSERT_EQ(flt[0].status, EdgeStatus::kConverged) << "N = " << c.n << ": " << flt[0].message;
+    EXPECT_LE(flt[0].iterations, 30) << "N = " << c.n;
+    EXPECT_NEAR(flt[0].cost, dbl[0].cost, 5e-4 * dbl[0].cost) << "N = " << c.n;
+    EXPECT_LE(flt[0].maxDefect, 1e-4) << "N = " << c.n;
+  }
+}
+
 }  // namespace

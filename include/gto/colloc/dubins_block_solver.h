@@ -561,12 +561,27 @@ class DubinsBlockSolver : private DubinsPhiKeep<T, std::is_same<T, float>::value
           rep.status = EdgeStatus::kConverged;
           return rep;
         }
-        rep.status = EdgeStatus::kNumericalFailure;
-        rep.failure = DubinsFailure::kLineSearch;
         if (e0.primal > opt_.primalTol && stationaryInfeasibility(e0.primal)) {
           rep.status = EdgeStatus::kLocallyInfeasible;
           rep.failure = DubinsFailure::kStationaryInfeasible;
+          return rep;
         }
+        // Above the last barrier parameter, the barrier problem is solved as far as the
+        // arithmetic allows: its error stays above kappaEps mu, so mu would never move, and
+        // no step improves it. The next barrier problem (as Ipopt's monotone update, from the
+        // same point, its filter empty) has steps that do. In float at N = 1024, 200 of 3,000
+        // edges ended here at iteration 4 to 12 with defects of 1e-6 (complementarity 1e-4:
+        // mu not yet reduced; dual residual 1e-3 to 6e-2).
+        if (mu > muMin) {
+          mu = gto::max(muMin, gto::min(kappaMu * mu, mu * gto::sqrt(mu)));
+          fc_ = 0;
+          // The last barrier objective was a rejected trial point's: phi0 and theta0 are the
+          // iterate's again.
+          if constexpr (kKeepPhi) this->phiKept_ = false;
+          continue;
+        }
+        rep.status = EdgeStatus::kNumericalFailure;
+        rep.failure = DubinsFailure::kLineSearch;
         return rep;
       }
       acceptStep(alpha, alphaZ, mu);
