@@ -1,5 +1,5 @@
 # The CPU library: everything that does not need nvcc. Headers under include/gto are part of it.
-add_library(gputrajopt version.cpp dubins_edge.cpp cpu_backends.cpp)
+add_library(gputrajopt version.cpp dubins_edge.cpp cpu_backends.cpp dubins_flops.cpp)
 # The environment layer (include/gto/env): forests, scenario files, dense clearance checks.
 # nlohmann_json is header-only and used only in scenario.cpp: nothing for the package config.
 find_package(nlohmann_json 3 REQUIRED)

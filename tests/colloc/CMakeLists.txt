@@ -1,6 +1,6 @@
 target_sources(gto_tests PRIVATE colloc_derivatives_test.cpp block_tridiag_test.cpp dubins_solver_test.cpp
                                  initial_guess_test.cpp block_solver_test.cpp block_exec_test.cpp
-                                 dubins_edge_parts_test.cpp)
+                                 dubins_edge_parts_test.cpp flop_count_test.cpp)
 if(GTO_HAVE_CUDA)
   target_sources(gto_tests PRIVATE cuda_backend_test.cpp block_exec_device.cu)
   target_link_libraries(gto_tests PRIVATE gputrajopt::cuda)

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "gto/colloc/edge.h"
+#include "gto/linalg/flop_counts.h"
 #include "gto/span.h"
 
 namespace gto {
@@ -19,6 +20,18 @@ namespace gto {
 /// The batch-level checks every backend makes before solving: validateSolveOptions and a
 /// non-empty car table; throws std::invalid_argument.
 void validateBatch(Span<const DubinsCar> cars, const SolveOptions& opt);
+
+/// The floating-point work of a batch (countDubinsFlops).
+struct FlopCensus {
+  FlopCounts counts;                ///< operations of every start's solve, summed
+  long long iterations = 0;         ///< Newton iterations of every start, summed
+  std::vector<EdgeResult> results;  ///< the edges' results, bit-identical to CpuSerial's
+};
+
+/// Solves edges as CpuSerial does (on all cores; each edge on one thread) with every start's
+/// solver counting its arithmetic (DubinsIpSolver::countFlops): the work the CUDA kernel does
+/// for the same batch, whose results are the same. Throws as validateBatch.
+FlopCensus countDubinsFlops(Span<const EdgeQuery> edges, Span<const DubinsCar> cars, const SolveOptions& opt);
 
 /// A batch solver of Dubins edges.
 class SteerBackend {

@@ -280,7 +280,7 @@ struct DubinsBlockWork {
   /// alone takes it into a 56-byte stack frame (ptxas, sm_90; they change how the arrays'
   /// offsets are computed, and hk's needs a second evaluate() in the regularization loop),
   /// for no block more per SM (4 at N = 32 either way).
-  static constexpr bool kCompact = std::is_same<T, float>::value;
+  static constexpr bool kCompact = kIsSingle<T>;
   /// What hk holds: the assembly's parts; in the plain layout, the border too.
   using KnotHess = std::conditional_t<kCompact, DubinsKnotHess<T>, DubinsKnotHessKept<T>>;
   /// d2/dw_k dh of lambda^T c + f at the iterate, per KKT block, in the compact layout (the
@@ -412,8 +412,8 @@ struct DubinsBlockSolverProbe;
 /// barrier objective (0.9 of a reduction an iteration); double does not: three more live
 /// values take its kernel past 255 registers into a stack frame.
 template <typename T, typename Exec>
-class DubinsBlockSolver : private DubinsPhiKeep<T, std::is_same<T, float>::value> {
-  static constexpr bool kKeepPhi = std::is_same<T, float>::value;
+class DubinsBlockSolver : private DubinsPhiKeep<T, kIsSingle<T>> {
+  static constexpr bool kKeepPhi = kIsSingle<T>;
   friend struct DubinsBlockSolverProbe<DubinsBlockSolver>;
 
  public:
@@ -1065,7 +1065,7 @@ class DubinsBlockSolver : private DubinsPhiKeep<T, std::is_same<T, float>::value
   /// (ncu) and 10^5 edges at N = 32 took 50.4 ms instead of 56.0 (docs/benchmarks.md, sixteenth
   /// session). Double keeps its sites: with them merged ptxas gives its kernel a stack frame
   /// (72 bytes for the LU's alone, 416 with all three; sm_90).
-  static constexpr bool kSharedSites = std::is_same<T, float>::value;
+  static constexpr bool kSharedSites = kIsSingle<T>;
 
   /// Column c of an odd block's g = (P_o^-1)_SS from x = P_o^-1 e_{kW + c} (its knot rows).
   GTO_HD_INLINE static void storeG(DubinsElimScratch<T>& es, int c, const BVec& x) {

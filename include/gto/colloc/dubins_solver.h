@@ -16,6 +16,7 @@
 #include "gto/colloc/dubins_interval.h"
 #include "gto/colloc/edge.h"
 #include "gto/linalg/core.h"
+#include "gto/linalg/flop_counts.h"
 
 namespace gto {
 
@@ -111,6 +112,16 @@ DubinsBlockProblem<T> dubinsBlockProblem(const DubinsNlp<T>& nlp) {
   return prob;
 }
 
+/// Runs the phased solver on prob from the knots in wk and interval length h0 as
+/// DubinsBlockSolver<T, CpuBlockExec> would, in Counted<T> arithmetic (linalg/counted.h: the
+/// same roundings, so the same iterates, branches and result), adds the operations it did to
+/// *tally and leaves its final point in wk. Instantiated for float and double in
+/// src/dubins_flops.cpp, the one translation unit that compiles the solver for Counted<T>.
+template <typename T>
+DubinsBlockResult<T> dubinsCountedSolve(const CpuBlockExec& ex, const DubinsBlockProblem<T>& prob,
+                                        const DubinsBlockOptions<T>& opt, const DubinsBlockWork<T>& wk, T h0,
+                                        FlopCounts* tally);
+
 /// Interior-point solver with its workspace; one object can solve many problems in turn.
 template <typename T>
 class DubinsIpSolver {
@@ -122,6 +133,10 @@ class DubinsIpSolver {
       : opt_(dubinsBlockOptions<T>(opt)), threads_(threads), reversed_(reversed) {
     if (filterCap > 0) opt_.filterCap = filterCap;
   }
+
+  /// Counts the floating-point work of every later solve into *tally (null: stop counting).
+  /// A counted solve is several times slower and returns the same result bit for bit.
+  void countFlops(FlopCounts* tally) { tally_ = tally; }
 
   /// Solves nlp from the primal guess in x (w, h; multipliers are initialized here).
   /// On return x holds the last iterate, whatever the status.
@@ -137,8 +152,13 @@ class DubinsIpSolver {
     for (int k = 0; k <= n; ++k) wk.w[k] = x.w[k];
     const DubinsBlockProblem<T> prob = dubinsBlockProblem(nlp);
     const CpuBlockExec ex(threads, reversed_);
-    DubinsBlockSolver<T, CpuBlockExec> solver(ex, prob, opt_, wk);
-    const DubinsBlockResult<T> res = solver.solve(x.h);
+    DubinsBlockResult<T> res;
+    if (tally_ != nullptr) {
+      res = dubinsCountedSolve(ex, prob, opt_, wk, x.h, tally_);
+    } else {
+      DubinsBlockSolver<T, CpuBlockExec> solver(ex, prob, opt_, wk);
+      res = solver.solve(x.h);
+    }
     for (int k = 0; k <= n; ++k) x.w[k] = wk.w[k];
     x.h = res.h;
     x.lam.assign(wk.lam, wk.lam + n);
@@ -155,6 +175,7 @@ class DubinsIpSolver {
   DubinsBlockOptions<T> opt_;
   int threads_;
   bool reversed_;
+  FlopCounts* tally_ = nullptr;
   std::vector<Chunk> buffer_;
 };
 

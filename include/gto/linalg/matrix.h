@@ -33,13 +33,15 @@ class Matrix : public ExprBase<Matrix<T, R, C>, T, R, C> {
 
   /// Uninitialized entries (trivial, so Matrix can be a __shared__ variable).
   Matrix() = default;
-  /// Entries in row-major order, e.g. Vector<float, 3> v(x, y, z); needs exactly R*C values.
+  /// Entries in row-major order, e.g. Vector<float, 3> v(x, y, z); needs exactly R*C values
+  /// (arithmetic, or T itself where T is a class such as Counted<float>).
   template <typename... S,
             typename = std::enable_if_t<(sizeof...(S) == R * C) && (sizeof...(S) > 1) &&
-                                        (std::is_arithmetic<S>::value && ...)>>
+                                        ((std::is_arithmetic<S>::value || std::is_same<S, T>::value) && ...)>>
   GTO_HD_INLINE Matrix(S... values) : data_{static_cast<T>(values)...} {}
   /// A 1x1 matrix holding v.
-  template <typename S, typename = std::enable_if_t<(R * C == 1) && std::is_arithmetic<S>::value>>
+  template <typename S, typename = std::enable_if_t<(R * C == 1) &&
+                                                    (std::is_arithmetic<S>::value || std::is_same<S, T>::value)>>
   GTO_HD_INLINE explicit Matrix(S v) : data_{static_cast<T>(v)} {}
   /// Evaluates an expression of the same scalar type and shape.
   template <typename E, typename T2, int R2, int C2>

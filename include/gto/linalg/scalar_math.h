@@ -11,6 +11,17 @@
 
 namespace gto {
 
+/// The arithmetic type a scalar type computes in: T itself for float and double; a wrapper
+/// such as Counted<T> (linalg/counted.h) specializes it, so precision-dependent choices
+/// (kIsSingle) follow the wrapped type.
+template <typename T>
+struct ScalarBase {
+  using type = T;  ///< the scalar itself
+};
+/// Whether scalar type T computes in single precision.
+template <typename T>
+constexpr bool kIsSingle = std::is_same<typename ScalarBase<T>::type, float>::value;
+
 // The functions are templates restricted to float and double, so that a plain ::sqrt(double)
 // always wins overload resolution over them: `using namespace gto;` then leaves calls in
 // other code (CUDA's own headers included) unambiguous. Call them qualified: gto::sqrt(x).
