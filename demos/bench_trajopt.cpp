@@ -8,7 +8,13 @@
 /// configuration; medians over --reps repetitions. Freeing a batch's results is the caller's
 /// and is timed apart ("free"; until 2026-12-23 it was inside the figures).
 /// Pairs are seeded random (separation 0.5..20 rho, uniform headings), the same for every
-/// backend. Exit status: 0 ok, 2 bad usage.
+/// backend. FLOP rates: each configuration's floating-point work is counted by running its
+/// batch (up to --flop-sample edges of it) through the solver in counting arithmetic
+/// (gto::countDubinsFlops: the kernel's algorithm, the same iterations), as FLOPs per Newton
+/// iteration times the iterations the timed backend made, over the median time; exact where
+/// the sample is the whole batch ("~" after a rate marks an estimate). Not for Ipopt, whose
+/// arithmetic is its own.
+/// Exit status: 0 ok, 2 bad usage.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -100,6 +106,19 @@ struct Row {
   double packMs = -1, gpuMs = -1, unpackMs = -1;  // CUDA backend: last solve's parts
   double waitMs = -1, totalMs = -1;                // CUDA backend: host blocked; the whole call
   double freeMs = 0;  // median time to free a batch's results (not in medianSeconds)
+  long long iterations = 0;  // Newton iterations of every start of the batch
+  double flops = -1;         // floating-point work of one solve() of the batch (< 0: not counted)
+  bool flopsExact = false;   // counted on the whole batch, not estimated from a sample
+};
+
+/// The counted work of a batch's first edges at one N (see the file comment).
+struct Census {
+  int intervals = 0;
+  std::size_t edges = 0;
+  gto::FlopCounts counts;
+  long long iterations = 0;
+  double seconds = 0;  // the counting run's wall-clock time (not a benchmark)
+  double perIteration() const { return iterations > 0 ? double(counts.flops()) / double(iterations) : 0.0; }
 };
 
 Row measure(gto::SteerBackend& be, const std::vector<gto::EdgeQuery>& qs, const std::vector<gto::DubinsCar>& cars,
@@ -137,12 +156,13 @@ Row measure(gto::SteerBackend& be, const std::vector<gto::EdgeQuery>& qs, const 
   row.medianSeconds = median(t);
   row.minSeconds = *std::min_element(t.begin(), t.end());
   row.maxSeconds = *std::max_element(t.begin(), t.end());
-  long iters = 0, starts = 0, conv = 0;
+  long long iters = 0, starts = 0, conv = 0;
   for (std::size_t i = 0; i < res.size(); ++i) {
     iters += res[i].totalIterations;
     starts += gto::edgeStartCount(qs[i], opt);  // the solvers' own count
     conv += res[i].status == gto::EdgeStatus::kConverged;
   }
+  row.iterations = iters;
   row.itersPerStart = starts ? double(iters) / double(starts) : 0.0;
   row.convergedShare = res.empty() ? 0.0 : double(conv) / double(res.size());
   return row;
@@ -189,7 +209,7 @@ int main(int argc, char** argv) try {
   bool dubinsWarm = false;
   int latencyBatch = 1000, latencyN = 32, latencyReps = 0, cudaThreads = 0;
   bool cudaGlobalWork = false;
-  std::size_t cudaChunkStarts = 0;
+  std::size_t cudaChunkStarts = 0, flopSample = 1000;
   unsigned seed = 1, threads = 0;
   po::options_description desc(
       "bench_trajopt: runtime of the batched Dubins collocation solver per backend (the seed's figures 1-3).\n"
@@ -218,6 +238,8 @@ int main(int argc, char** argv) try {
        "starts per chunk of the cuda backend's pipeline (0: its default, about a wave; tuning only)")
       ("cuda-global-workspace", po::bool_switch(&cudaGlobalWork),
        "the cuda backend's solver workspace in global memory even where it fits in shared memory (tuning only)")
+      ("flop-sample", po::value(&flopSample)->default_value(flopSample),
+       "edges of a batch whose floating-point work is counted for the FLOP rates (0: none)")
       ("json", po::value(&json), "write results to this JSON file")
       ("label", po::value(&label), "free text stored in the JSON (e.g. the commit)");
   po::variables_map vm;
@@ -272,12 +294,49 @@ int main(int argc, char** argv) try {
     std::vector<Latency> latencies;
     nlohmann::json kernels = nlohmann::json::array();
     std::string gpuName;
-    std::printf("%-8s %-9s %6s %8s %12s %12s %10s %8s %6s\n", "figure", "backend", "N", "batch", "median[s]",
-                "per edge[ms]", "edges/s", "it/start", "conv");
-    auto report = [&](const Row& r) {
+    // The counted work of the first edges of the pool at N (cached: the figures' batches are
+    // prefixes of one pool, and every backend but Ipopt does the same work on them).
+    std::vector<Census> censuses;
+    auto censusFor = [&](int n, std::size_t batch) {
+      const std::size_t m = std::min(batch, flopSample);
+      for (const Census& c : censuses)
+        if (c.intervals == n && c.edges == m) return c;
+      gto::SolveOptions co = opt;
+      co.intervals = n;
+      const auto t0 = Clock::now();
+      const gto::FlopCensus fc = gto::countDubinsFlops({pool.data(), m}, cars, co);
+      Census c;
+      c.intervals = n;
+      c.edges = m;
+      c.counts = fc.counts;
+      c.iterations = fc.iterations;
+      c.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+      std::printf("flops    N %5d, %6zu edges: %.4g FLOPs (add %.3g mul %.3g fma %.3g div %.3g sqrt %.3g; %.3g special "
+                  "functions) in %lld iterations: %.1f FLOP/iteration\n",
+                  n, m, double(c.counts.flops()), double(c.counts.add), double(c.counts.mul), double(c.counts.fma),
+                  double(c.counts.div), double(c.counts.sqrt), double(c.counts.special), c.iterations,
+                  c.perIteration());
+      censuses.push_back(c);
+      return c;
+    };
+    std::printf("%-8s %-9s %6s %8s %12s %12s %10s %8s %6s %9s\n", "figure", "backend", "N", "batch", "median[s]",
+                "per edge[ms]", "edges/s", "it/start", "conv", "GFLOP/s");
+    auto report = [&](Row r) {
+      if (flopSample > 0 && r.backend != "ipopt") {
+        const Census c = censusFor(r.intervals, r.batch);
+        r.flops = c.perIteration() * double(r.iterations);
+        r.flopsExact = c.edges == r.batch && c.iterations == r.iterations;
+        if (c.edges == r.batch && c.iterations != r.iterations)
+          std::fprintf(stderr, "bench_trajopt: %s made %lld iterations at N = %d, batch %zu; the count %lld\n",
+                       r.backend.c_str(), r.iterations, r.intervals, r.batch, c.iterations);
+      }
       std::printf("%-8s %-9s %6d %8zu %12.6f %12.4f %10.1f %8.1f %6.3f", r.figure.c_str(), r.backend.c_str(),
                   r.intervals, r.batch, r.medianSeconds, 1e3 * r.medianSeconds / double(r.batch),
                   double(r.batch) / r.medianSeconds, r.itersPerStart, r.convergedShare);
+      if (r.flops >= 0)
+        std::printf(" %9.2f%s", 1e-9 * r.flops / r.medianSeconds, r.flopsExact ? "" : "~");
+      else
+        std::printf(" %9s", "-");
       if (r.gpuMs >= 0)
         std::printf("  pack %.2f gpu %.2f unpack %.2f wait %.2f total %.2f ms", r.packMs, r.gpuMs, r.unpackMs,
                     r.waitMs, r.totalMs);
@@ -343,6 +402,13 @@ int main(int argc, char** argv) try {
       j["cuda_global_workspace"] = cudaGlobalWork;
       j["cuda_chunk_starts"] = cudaChunkStarts;
       j["kernels"] = kernels;
+      j["flop_sample"] = flopSample;
+      for (const Census& c : censuses)
+        j["flop_census"].push_back({{"intervals", c.intervals}, {"edges", c.edges}, {"flops", c.counts.flops()},
+                                    {"add", c.counts.add}, {"mul", c.counts.mul}, {"fma", c.counts.fma},
+                                    {"div", c.counts.div}, {"sqrt", c.counts.sqrt}, {"special", c.counts.special},
+                                    {"iterations", c.iterations}, {"flops_per_iteration", c.perIteration()},
+                                    {"seconds", c.seconds}});
       for (const auto& l : latencies)
         j["latency"].push_back({{"backend", l.backend}, {"intervals", l.intervals}, {"batch", l.batch},
                                 {"calls", l.reps}, {"p50_s", l.p50}, {"p90_s", l.p90}, {"p99_s", l.p99},
@@ -354,7 +420,9 @@ int main(int argc, char** argv) try {
                              {"edges_per_s", double(r.batch) / r.medianSeconds},
                              {"iterations_per_start", r.itersPerStart}, {"converged_share", r.convergedShare},
                              {"pack_ms", r.packMs}, {"gpu_ms", r.gpuMs}, {"unpack_ms", r.unpackMs},
-                             {"wait_ms", r.waitMs}, {"total_ms", r.totalMs}, {"free_ms", r.freeMs}});
+                             {"wait_ms", r.waitMs}, {"total_ms", r.totalMs}, {"free_ms", r.freeMs},
+                             {"iterations", r.iterations}, {"flops", r.flops}, {"flops_exact", r.flopsExact},
+                             {"gflop_per_s", r.flops >= 0 ? 1e-9 * r.flops / r.medianSeconds : -1.0}});
       std::ofstream out(json);
       out << j.dump(2) << "\n";
       if (!out) {

@@ -4,7 +4,8 @@
 usage: scripts/plot_bench.py OUT_DIR FILE.json|FILE.txt [...]
 (.txt: bench_trajopt's printed table, for runs whose JSON was not kept.)
 Rows of all files are merged; a (figure, backend, N, batch) seen twice keeps the last.
-Writes OUT_DIR/fig1_one_pair.png, fig2_ten_pairs.png, fig3_batch.png.
+Writes OUT_DIR/fig1_one_pair.png, fig2_ten_pairs.png, fig3_batch.png, and fig4_flop_rate.png
+(the FLOP rates bench_trajopt reports: figure 2's rows against N, figure 3's against the batch).
 """
 import json
 import sys
@@ -74,6 +75,30 @@ def plot(rows, figure, key_x, key_y, xlabel, ylabel, title, path, scale_y=1.0):
     return True
 
 
+def plot_flops(rows, path, where):
+    """Achieved FLOP rate (bench_trajopt's gflop_per_s): figure 2 against N, figure 3 against
+    the batch size, side by side; rows without a count (Ipopt) are left out."""
+    counted = [r for r in rows if r.get("gflop_per_s", -1) > 0]
+    if not counted:
+        return False
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.4))
+    for ax, figure, key_x, xlabel, base in ((axes[0], "2", "intervals", "intervals N (ten pairs)", 2),
+                                            (axes[1], "3", "batch", "batch size (N = 200)", 10)):
+        for backend, pts in sorted(series(counted, figure, key_x, "gflop_per_s").items()):
+            ax.plot([p[0] for p in pts], [p[1] for p in pts], marker="o", label=backend)
+        ax.set_xscale("log", base=base)
+        ax.set_yscale("log")
+        ax.set_xlabel(xlabel)
+        ax.set_ylabel("GFLOP/s (counted FLOPs / call time)")
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend()
+    fig.suptitle("Fig. 4: achieved FLOP rate (" + where + ")")
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return True
+
+
 def main():
     if len(sys.argv) < 3:
         sys.exit(__doc__)
@@ -87,6 +112,7 @@ def main():
              "Fig. 2: ten pairs, average", out + "/fig2_ten_pairs.png"),
         plot(rows, "3", "batch", "edges_per_s", "batch size", "edges / s", "Fig. 3: N = 200, throughput",
              out + "/fig3_batch.png"),
+        plot_flops(rows, out + "/fig4_flop_rate.png", where),
     ]
     if not any(made):
         sys.exit("plot_bench.py: no rows in " + " ".join(paths))
