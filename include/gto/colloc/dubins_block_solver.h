@@ -439,7 +439,7 @@ class DubinsBlockSolver : private DubinsPhiKeep<T, kIsSingle<T>> {
     fc_ = 0;
     T deltaLast = T(0);  // last nonzero Hessian regularization
     bool stalled = false;  // the last line search cut its step to under 1/16
-    const T kappaEps = T(10), kappaMu = T(0.2);
+    const T kappaEps = T(10);
     const T muMin = opt_.tol / T(10);
     for (int iter = 0;; ++iter) {
       h88_ = evaluate(wk_.w, true);
@@ -480,8 +480,7 @@ class DubinsBlockSolver : private DubinsPhiKeep<T, kIsSingle<T>> {
       for (;;) {
         const Errors em = errors(mu);
         if (em.overall > kappaEps * mu || mu <= muMin) break;
-        mu = gto::max(muMin, gto::min(kappaMu * mu, mu * gto::sqrt(mu)));  // mu^1.5
-        fc_ = 0;  // a new barrier problem starts with an empty filter
+        mu = nextBarrierProblem(mu, muMin);
       }
       // Newton step with inertia-free regularization.
       T deltaW = T(0), deltaC = T(0);
@@ -573,10 +572,9 @@ class DubinsBlockSolver : private DubinsPhiKeep<T, kIsSingle<T>> {
         // edges ended here at iteration 4 to 12 with defects of 1e-6 (complementarity 1e-4:
         // mu not yet reduced; dual residual 1e-3 to 6e-2).
         if (mu > muMin) {
-          mu = gto::max(muMin, gto::min(kappaMu * mu, mu * gto::sqrt(mu)));
-          fc_ = 0;
+          mu = nextBarrierProblem(mu, muMin);
           // The last barrier objective was a rejected trial point's: phi0 and theta0 are the
-          // iterate's again.
+          // iterate's again. (The kept parts do not depend on mu: the update above keeps them.)
           if constexpr (kKeepPhi) this->phiKept_ = false;
           continue;
         }
@@ -594,6 +592,13 @@ class DubinsBlockSolver : private DubinsPhiKeep<T, kIsSingle<T>> {
   struct Errors {
     T overall, primal, dual, comp;
   };
+
+  /// The barrier parameter after mu (Ipopt's monotone update: max(muMin, min(kappa_mu mu,
+  /// mu^1.5)), kappa_mu = 0.2); empties the filter, as a new barrier problem starts with none.
+  GTO_HD_INLINE T nextBarrierProblem(T mu, T muMin) {
+    fc_ = 0;
+    return gto::max(muMin, gto::min(T(0.2) * mu, mu * gto::sqrt(mu)));
+  }
   struct LineSearch {
     T theta0, phi0, dirDeriv;
     bool fType;
