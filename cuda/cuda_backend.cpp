@@ -455,10 +455,7 @@ void CudaBackend::Impl::solve(Span<const EdgeQuery> edges, Span<const DubinsCar>
     a.scale = scaleDev;
     a.problems = reinterpret_cast<const cuda::DubinsKernelProblem<T>*>(slot.dIn.data() + lay.problems);
     a.wIn = reinterpret_cast<const Vector<T, 4>*>(slot.dIn.data() + lay.wIn);
-    // The host buffer's address on the device (the same one where addressing is unified).
-    void* mapped = nullptr;
-    GTO_CUDA_CHECK(cudaHostGetDevicePointer(&mapped, slot.hOut.data(), 0));
-    auto* dOut = static_cast<unsigned char*>(mapped);
+    unsigned char* dOut = slot.hOut.deviceData();  // the kernel writes the host buffer
     a.wOut = reinterpret_cast<Vector<T, 4>*>(dOut + lay.wOut);
     a.results = reinterpret_cast<DubinsBlockResult<T>*>(dOut + lay.results);
     cuda::DubinsKernelReport report;

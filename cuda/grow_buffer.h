@@ -39,19 +39,29 @@ class GrowBuffer {
         GTO_CUDA_CHECK(cudaFree(p_));
     }
     p_ = nullptr;
+    d_ = nullptr;
     bytes_ = 0;
-    if (kPinned)
+    if (kPinned) {
       GTO_CUDA_CHECK(cudaMallocHost(&p_, bytes));
-    else
+      // Taken once here, not per use: a kernel that writes into the buffer needs it for
+      // every chunk (with unified addressing it is the host address).
+      GTO_CUDA_CHECK(cudaHostGetDevicePointer(&d_, p_, 0));
+    } else {
       GTO_CUDA_CHECK(cudaMalloc(&p_, bytes));
+      d_ = p_;
+    }
     bytes_ = bytes;
   }
+  /// The memory, as the host addresses it (pinned) or as a device pointer.
   unsigned char* data() const { return static_cast<unsigned char*>(p_); }
+  /// The memory as kernels address it (pinned memory is mapped into the device's space).
+  unsigned char* deviceData() const { return static_cast<unsigned char*>(d_); }
 
  private:
   static constexpr std::size_t kMinBytes = std::size_t(64) << 10;
   static constexpr std::size_t kMaxGrowth = std::size_t(64) << 20;
   void* p_ = nullptr;
+  void* d_ = nullptr;
   std::size_t bytes_ = 0;
 };
 using DeviceBuffer = GrowBuffer<false>;
