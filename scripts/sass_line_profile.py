@@ -15,6 +15,8 @@ usage (executed instructions):
   #   ncu ... --section SourceCounters -o rep APP && ncu -i rep.ncu-rep --page source --csv --print-source sass > sass.csv
   # here, the same kernel file with the build's flags and -cubin (see /tmp/exp/kp.sh in the notes):
   scripts/sass_line_profile.py sass.csv kernel.cubin SECTION_SUBSTRING [TOP]
+COLUMN="L1 Wavefronts Shared Excessive" (any numeric column of the CSV) ranks the lines by that
+column instead of executed instructions (e.g. shared-memory bank conflicts per line).
 SECTION_SUBSTRING picks the kernel's .text section (e.g. dubinsSolveKernelIfLb1E); the cubin
 must be the device's code: the script checks that the section's size equals the CSV's
 instruction count times 16 bytes.
@@ -23,6 +25,7 @@ import bisect
 import collections
 import csv
 import hashlib
+import os
 import re
 import subprocess
 import sys
@@ -130,7 +133,7 @@ def main():
     rows = list(csv.reader(open(csv_path)))
     hdr = rows[1]
     data = [r for r in rows[2:] if len(r) > 2]
-    iE = hdr.index("Instructions Executed")
+    iE = hdr.index(os.environ.get("COLUMN", "Instructions Executed"))
     iS = hdr.index("Warp Stall Sampling (All Samples)")
     size, seq = kernel_sequence(cubin, want)
     if size != 16 * len(data):
@@ -141,7 +144,7 @@ def main():
     total = total_s = 0
     for r in data:
         off = int(r[0], 16) - base
-        n, s = int(r[iE]), int(r[iS])
+        n, s = int(float(r[iE].replace(",", "") or 0)), int(r[iS])
         i = bisect.bisect_right(addrs, off) - 1
         f, l = (seq[i][1], seq[i][2]) if i >= 0 else ("?", 0)
         by_line[(f, l)] += n
@@ -149,11 +152,11 @@ def main():
         stalls[(f, l)] += s
         total += n
         total_s += s
-    print("warp instructions executed: %d; stall samples: %d" % (total, total_s))
+    print("%s: %d; stall samples: %d" % (hdr[iE], total, total_s))
     print("\n| file | instructions |\n|---|---:|")
     for f, n in by_file.most_common():
         print("| %s | %.2f%% |" % (f.split("/")[-1], 100.0 * n / total))
-    print("\n| line | instructions | stall samples | source |\n|---|---:|---:|---|")
+    print("\n| line | %s | stall samples | source |\n|---|---:|---:|---|" % hdr[iE])
     for (f, l), n in by_line.most_common(top):
         src = source_text(f, l)
         print("| %s:%d | %.2f%% | %.2f%% | `%s` |" % (f.split("/")[-1], l, 100.0 * n / total,
