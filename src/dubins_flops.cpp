@@ -78,14 +78,7 @@ DubinsBlockResult<T> dubinsCountedSolve(const CpuBlockExec& ex, const DubinsBloc
   const FlopCounts before = flopTally();
   DubinsBlockSolver<C, CpuBlockExec> solver(ex, cp, co, cw);
   const DubinsBlockResult<C> cr = solver.solve(C::raw(h0));
-  FlopCounts used = flopTally();
-  used.add -= before.add;
-  used.mul -= before.mul;
-  used.fma -= before.fma;
-  used.div -= before.div;
-  used.sqrt -= before.sqrt;
-  used.special -= before.special;
-  *tally += used;
+  *tally += flopTally() - before;
 
   for (int k = 0; k <= n; ++k) wk.w[k] = plain(cw.w[k]);
   for (int j = 0; j < n; ++j) wk.lam[j] = plain(cw.lam[j]);

@@ -17,17 +17,7 @@ namespace {
 using gto::Counted;
 using gto::FlopCounts;
 
-FlopCounts since(const FlopCounts& before) {
-  const FlopCounts& now = gto::flopTally();
-  FlopCounts d;
-  d.add = now.add - before.add;
-  d.mul = now.mul - before.mul;
-  d.fma = now.fma - before.fma;
-  d.div = now.div - before.div;
-  d.sqrt = now.sqrt - before.sqrt;
-  d.special = now.special - before.special;
-  return d;
-}
+FlopCounts since(const FlopCounts& before) { return gto::flopTally() - before; }
 
 template <typename T>
 class CountedScalar : public ::testing::Test {};

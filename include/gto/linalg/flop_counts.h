@@ -29,6 +29,17 @@ struct FlopCounts {
     special += o.special;
     return *this;
   }
+  /// The operations done between an earlier reading of a running tally (o) and this one.
+  FlopCounts operator-(const FlopCounts& o) const {
+    FlopCounts d;
+    d.add = add - o.add;
+    d.mul = mul - o.mul;
+    d.fma = fma - o.fma;
+    d.div = div - o.div;
+    d.sqrt = sqrt - o.sqrt;
+    d.special = special - o.special;
+    return d;
+  }
 };
 
 }  // namespace gto
