@@ -46,7 +46,20 @@ set_tests_properties(bench_trajopt_small PROPERTIES PASS_REGULAR_EXPRESSION "par
 add_test(NAME bench_trajopt_warm_only
   COMMAND bench_trajopt --backends serial -k 0 --dubins-warm-start --intervals none --batch-sizes 5
           --batch-intervals 16 --reps 1)
-set_tests_properties(bench_trajopt_warm_only PROPERTIES PASS_REGULAR_EXPRESSION "3 +serial +16 +5 .* 1\\.000  free [0-9.]+ ms\n")
+# Its FLOP rate is exact (the census counted all 5 edges, with the same iterations).
+set_tests_properties(bench_trajopt_warm_only PROPERTIES PASS_REGULAR_EXPRESSION
+  "flops +N +16, +5 edges: [0-9.e+]+ FLOPs .*\n3 +serial +16 +5 .* 1\\.000 +[0-9]+\\.[0-9]+  free [0-9.]+ ms\n")
+# A census of 2 of the 5 edges: the rate is an estimate ("~"); with none, no rate.
+add_test(NAME bench_trajopt_flop_sample
+  COMMAND bench_trajopt --backends serial -k 0 --dubins-warm-start --intervals none --batch-sizes 5
+          --batch-intervals 16 --reps 1 --flop-sample 2)
+set_tests_properties(bench_trajopt_flop_sample PROPERTIES PASS_REGULAR_EXPRESSION
+  "flops +N +16, +2 edges: .*\n3 +serial +16 +5 .* 1\\.000 +[0-9]+\\.[0-9]+~  free")
+add_test(NAME bench_trajopt_no_flops
+  COMMAND bench_trajopt --backends serial -k 0 --dubins-warm-start --intervals none --batch-sizes 5
+          --batch-intervals 16 --reps 1 --flop-sample 0)
+set_tests_properties(bench_trajopt_no_flops PROPERTIES PASS_REGULAR_EXPRESSION "3 +serial +16 +5 .* 1\\.000 +-  free"
+                                                       FAIL_REGULAR_EXPRESSION "flops +N")
 
 # bench_planners: a tiny forest, our BatchRRTstar and OMPL's RRT*, one short run each: both solve,
 # no re-check failure, logs readable by ompl_benchmark_statistics where ompl-demos is installed.
