@@ -7,8 +7,8 @@
 ///
 /// Include this header before any other gto header in a translation unit that instantiates
 /// code for Counted<T>: qualified calls such as gto::sqrt(x) inside templates see only the
-/// overloads declared before the template's definition (a header included first that defines
-/// one fails to compile for Counted<T>, it cannot count wrongly).
+/// overloads declared before the template's definition. Out of order, the build fails for
+/// Counted<T> (no overload matches); it cannot count wrongly.
 #pragma once
 
 #if defined(__CUDACC__)
@@ -114,6 +114,7 @@ struct ScalarBase<Counted<T>> {
   using type = T;  ///< the wrapped type
 };
 
+/// Machine epsilon per scalar type (defined in linalg/factor_common.h).
 template <typename T>
 struct Epsilon;
 /// Machine epsilon of Counted<T>: T's (linalg/factor_common.h).
