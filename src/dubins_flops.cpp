@@ -22,20 +22,6 @@ struct alignas(16) WorkChunk {
   unsigned char bytes[16];
 };
 
-template <typename T, int R>
-Vector<Counted<T>, R> counted(const Vector<T, R>& v) {
-  Vector<Counted<T>, R> c;
-  for (int i = 0; i < R; ++i) c[i] = Counted<T>::raw(v[i]);
-  return c;
-}
-
-template <typename T, int R>
-Vector<T, R> plain(const Vector<Counted<T>, R>& c) {
-  Vector<T, R> v;
-  for (int i = 0; i < R; ++i) v[i] = c[i].value();
-  return v;
-}
-
 }  // namespace
 
 template <typename T>
@@ -50,12 +36,12 @@ DubinsBlockResult<T> dubinsCountedSolve(const CpuBlockExec& ex, const DubinsBloc
   const std::size_t bytes = DubinsBlockWork<C>::layout(nullptr, n, ex.threads(), opt.filterCap, nullptr);
   buffer.resize(bytes / sizeof(WorkChunk) + 1);
   DubinsBlockWork<C>::layout(buffer.data(), n, ex.threads(), opt.filterCap, &cw);
-  for (int k = 0; k <= n; ++k) cw.w[k] = counted(wk.w[k]);
+  for (int k = 0; k <= n; ++k) cw.w[k] = wk.w[k].template cast<C>();
 
   DubinsBlockProblem<C> cp;
   cp.n = n;
-  cp.start = counted(prob.start);
-  cp.goal = counted(prob.goal);
+  cp.start = prob.start.template cast<C>();
+  cp.goal = prob.goal.template cast<C>();
   cp.hMin = C::raw(prob.hMin);
   cp.cost = prob.cost;
   if (prob.scale != nullptr) {
@@ -74,14 +60,18 @@ DubinsBlockResult<T> dubinsCountedSolve(const CpuBlockExec& ex, const DubinsBloc
   co.acceptDualTol = C::raw(opt.acceptDualTol);
   co.maxIterations = opt.maxIterations;
   co.filterCap = opt.filterCap;
+  // The copy above names every field: one added to DubinsBlockOptions must be added there, or
+  // the counted solve would run with its default and part from the plain one.
+  static_assert(sizeof(DubinsBlockOptions<T>) == 5 * sizeof(T) + 2 * sizeof(int),
+                "DubinsBlockOptions has a field that dubinsCountedSolve does not copy");
 
   const FlopCounts before = flopTally();
   DubinsBlockSolver<C, CpuBlockExec> solver(ex, cp, co, cw);
   const DubinsBlockResult<C> cr = solver.solve(C::raw(h0));
   *tally += flopTally() - before;
 
-  for (int k = 0; k <= n; ++k) wk.w[k] = plain(cw.w[k]);
-  for (int j = 0; j < n; ++j) wk.lam[j] = plain(cw.lam[j]);
+  for (int k = 0; k <= n; ++k) wk.w[k] = cw.w[k].template cast<T>();
+  for (int j = 0; j < n; ++j) wk.lam[j] = cw.lam[j].template cast<T>();
   for (int k = 0; k <= n; ++k) {
     wk.zl[k] = cw.zl[k].value();
     wk.zu[k] = cw.zu[k].value();
