@@ -4,8 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstring>
 #include <random>
+#include <thread>
 #include <vector>
 
 #include "gto/colloc/backend.h"
@@ -145,6 +147,38 @@ TEST(FlopCensus, FloatSolvesAreCpuSerialsBitForBit) {
 TEST(FlopCensus, DoubleSolvesAreCpuSerialsBitForBit) {
   expectCensusMatchesSerial(gto::Precision::kDouble, 32, 24, 33u);
   expectCensusMatchesSerial(gto::Precision::kDouble, 300, 4, 34u);  // N above the thread count
+}
+
+TEST(FlopCensus, BatchCountIsTheSumOfItsEdgesCounts) {
+  // The batch is split among the cores, and a worker's edges (and an edge's starts) add to one
+  // tally: counted one edge at a time, the same edges must give the same sums. More edges than
+  // cores, and several starts an edge, so that every tally takes several solves.
+  const std::size_t cores = std::max(1u, std::thread::hardware_concurrency());
+  const auto qs = gto::test::randomPairs(int(2 * cores + 3), 51u, 2.0);
+  const std::vector<gto::DubinsCar> cars{{1.2, 1.8}};
+  gto::SolveOptions opt;
+  opt.precision = gto::Precision::kFloat;
+  opt.intervals = 19;
+  opt.starts = 2;
+  opt.dubinsWarmStart = true;
+  const gto::FlopCensus batch = gto::countDubinsFlops(qs, cars, opt);
+  FlopCounts sum;
+  long long iterations = 0;
+  for (const gto::EdgeQuery& q : qs) {
+    const gto::FlopCensus one = gto::countDubinsFlops({&q, 1}, cars, opt);
+    sum += one.counts;
+    iterations += one.iterations;
+  }
+  EXPECT_EQ(batch.iterations, iterations);
+  EXPECT_EQ(batch.counts.add, sum.add);
+  EXPECT_EQ(batch.counts.mul, sum.mul);
+  EXPECT_EQ(batch.counts.fma, sum.fma);
+  EXPECT_EQ(batch.counts.div, sum.div);
+  EXPECT_EQ(batch.counts.sqrt, sum.sqrt);
+  EXPECT_EQ(batch.counts.special, sum.special);
+  long long kept = 0;  // the iterations of each edge's kept start: fewer if others were solved
+  for (const gto::EdgeResult& r : batch.results) kept += r.iterations;
+  EXPECT_GT(batch.iterations, kept);
 }
 
 TEST(FlopCensus, WorkPerIterationGrowsLinearlyInN) {
