@@ -60,15 +60,25 @@ FlatForest FlatForestData::view() const { return flatForestView(shape, bounds.da
 
 void packIntervals(const Trajectory& trajectory, std::vector<PackedInterval>* out) {
   checkClearanceInput(trajectory, 0.0, 0.0);
+  if (trajectory.states.size() < 2) return;
+  const std::size_t at = out->size();
+  out->resize(at + trajectory.states.size() - 1);
+  packIntervalsUnchecked(trajectory, out->data() + at);
+}
+
+void packIntervalsUnchecked(const Trajectory& trajectory, PackedInterval* out) {
   const auto& st = trajectory.states;
+  // Each knot's cosine and sine once: an inner knot ends one interval and starts the next.
+  double c0 = std::cos(st[0][2]), s0 = std::sin(st[0][2]);
   for (std::size_t i = 0; i + 1 < st.size(); ++i) {
-    PackedInterval p;
+    PackedInterval& p = out[i];
     p.t0 = trajectory.times[i];
     p.h = trajectory.times[i + 1] - trajectory.times[i];
     const auto &a = st[i], &c = st[i + 1];
-    hermiteBezierCS(a[0], a[1], std::cos(a[2]), std::sin(a[2]), c[0], c[1], std::cos(c[2]), std::sin(c[2]),
-                    p.h * trajectory.speed, p.bx, p.by);
-    out->push_back(p);
+    const double c1 = std::cos(c[2]), s1 = std::sin(c[2]);
+    hermiteBezierCS(a[0], a[1], c0, s0, c[0], c[1], c1, s1, p.h * trajectory.speed, p.bx, p.by);
+    c0 = c1;
+    s0 = s1;
   }
 }
 

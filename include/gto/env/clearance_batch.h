@@ -114,6 +114,11 @@ GTO_HD Vector<double, kClearanceReduceWidth> blockTrajectoryClearance(const Exec
 /// appends its intervals to out; a single pose appends none.
 void packIntervals(const Trajectory& trajectory, std::vector<PackedInterval>* out);
 
+/// Writes the states.size() - 1 >= 1 intervals of a trajectory that checkClearanceInput
+/// accepts to out[0 ..], unchecked: for callers that validate first and pack in parallel
+/// straight into their staging buffers. The same values as packIntervals.
+void packIntervalsUnchecked(const Trajectory& trajectory, PackedInterval* out);
+
 /// Throws std::invalid_argument for margin < 0 or maxStep < 0 (or not finite): the checks every
 /// BatchClearance::check() makes before anything else.
 void checkBatchClearanceArgs(double margin, double maxStep);
@@ -139,6 +144,9 @@ class BatchClearance {
   /// Throws std::invalid_argument for margin < 0 or maxStep < 0 (or not finite).
   virtual std::vector<BatchClearanceResult> check(Span<const Trajectory* const> trajectories, double margin,
                                                   double maxStep) = 0;
+  /// Seconds that all check() calls so far spent on a device (upload, kernel, download), so
+  /// that a caller can tell the device's share of a check from the host's; 0 on the host.
+  virtual double deviceSeconds() const { return 0.0; }
 };
 
 /// The host's checker: trajectoryClearance (with the forest's grid) on `threads` threads
