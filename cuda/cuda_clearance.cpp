@@ -13,8 +13,17 @@
 #include "cuda/clearance_kernel.h"
 #include "cuda/cuda_check.h"
 #include "cuda/grow_buffer.h"
+#include "gto/parallel_for.h"
 
 namespace gto {
+
+namespace {
+
+/// Validating or packing a trajectory takes a microsecond or two, waking a pool thread some:
+/// fewer than this many a thread stay on the calling thread.
+constexpr std::size_t kMinTrajectoriesPerThread = 64;
+
+}  // namespace
 
 struct CudaClearance::Impl {
   int device = 0;
@@ -71,36 +80,44 @@ std::vector<env::BatchClearanceResult> CudaClearance::check(Span<const Trajector
   Impl& m = *impl_;
   const std::size_t n = trajectories.size();
   std::vector<env::BatchClearanceResult> out(n);
-  // Pack on the host: validation and Bezier points with std::cos/std::sin, as the host check.
-  std::vector<env::PackedInterval> iv;
-  std::vector<int> first{0};
-  std::vector<std::size_t> which;  // out index of each GPU trajectory
-  for (std::size_t i = 0; i < n; ++i) {
+  // 1. Validation on all cores (single poses exact on the host, as trajectoryClearance does).
+  // Packing on one thread took as long as the GPU's checks of a planner round (some
+  // microseconds a trajectory: two sines and cosines a knot, and a copy into staging).
+  std::vector<unsigned char> onGpu(n, 0);
+  parallelFor(0, n, kMinTrajectoriesPerThread, [&](std::size_t i) {
     const Trajectory* tr = trajectories[i];
     if (tr == nullptr) {
       out[i].error = "BatchClearance: null trajectory";
-      continue;
+      return;
     }
     try {
-      if (tr->states.size() == 1) {  // a single pose: exact, on the host as trajectoryClearance does
+      if (tr->states.size() == 1) {
         out[i].report = env::trajectoryClearance(*m.forest, *tr, margin, maxStep);
-        continue;
+        return;
       }
-      env::packIntervals(*tr, &iv);
+      env::checkClearanceInput(*tr, 0.0, 0.0);
+      onGpu[i] = 1;
     } catch (const std::invalid_argument& e) {
       out[i].error = e.what();
-      continue;
     }
-    if (iv.size() > std::size_t(std::numeric_limits<int>::max()))
+  });
+  // 2. Where each trajectory's intervals go.
+  std::vector<int> first{0};
+  std::vector<std::size_t> which;  // out index of each GPU trajectory
+  std::size_t intervals = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (onGpu[i] == 0) continue;
+    intervals += trajectories[i]->states.size() - 1;
+    if (intervals > std::size_t(std::numeric_limits<int>::max()))
       throw std::length_error("CudaClearance: more than 2^31 intervals in one call");
-    first.push_back(static_cast<int>(iv.size()));
+    first.push_back(static_cast<int>(intervals));
     which.push_back(i);
   }
   lastGpuMs_ = 0;
   const int count = static_cast<int>(which.size());
   if (count == 0) return out;
   GTO_CUDA_CHECK(cudaSetDevice(m.device));
-  const std::size_t ivBytes = iv.size() * sizeof(env::PackedInterval);
+  const std::size_t ivBytes = intervals * sizeof(env::PackedInterval);
   const std::size_t firstBytes = first.size() * sizeof(int);
   const std::size_t outBytes = std::size_t(count) * env::kClearanceReduceWidth * sizeof(double);
   m.hIntervals.reserve(ivBytes);
@@ -109,7 +126,10 @@ std::vector<env::BatchClearanceResult> CudaClearance::check(Span<const Trajector
   m.dIntervals.reserve(ivBytes);
   m.dFirst.reserve(firstBytes);
   m.dOut.reserve(outBytes);
-  std::memcpy(m.hIntervals.data(), iv.data(), ivBytes);
+  // 3. Packing on all cores, straight into the pinned staging buffer.
+  auto* hIv = reinterpret_cast<env::PackedInterval*>(m.hIntervals.data());
+  parallelFor(0, which.size(), kMinTrajectoriesPerThread,
+              [&](std::size_t p) { env::packIntervalsUnchecked(*trajectories[which[p]], hIv + first[p]); });
   std::memcpy(m.hFirst.data(), first.data(), firstBytes);
   GTO_CUDA_CHECK(cudaEventRecord(m.begin, m.stream));
   GTO_CUDA_CHECK(cudaMemcpyAsync(m.dIntervals.data(), m.hIntervals.data(), ivBytes, cudaMemcpyHostToDevice, m.stream));
@@ -123,6 +143,7 @@ std::vector<env::BatchClearanceResult> CudaClearance::check(Span<const Trajector
   float ms = 0;
   GTO_CUDA_CHECK(cudaEventElapsedTime(&ms, m.begin, m.end));
   lastGpuMs_ = ms;
+  deviceSeconds_.store(deviceSeconds_.load(std::memory_order_relaxed) + 1e-3 * ms, std::memory_order_relaxed);
   const double* r = reinterpret_cast<const double*>(m.hOut.data());
   for (int p = 0; p < count; ++p) {
     Vector<double, env::kClearanceReduceWidth> v;

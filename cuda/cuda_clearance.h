@@ -4,6 +4,7 @@
 /// env::trajectoryClearance, bit for bit (see clearance_batch.h for why).
 #pragma once
 
+#include <atomic>
 #include <memory>
 #include <mutex>
 #include <vector>
@@ -32,12 +33,15 @@ class CudaClearance final : public env::BatchClearance {
                                                double maxStep) override;
   /// Milliseconds of the last check() on the device: upload, kernel, download (CUDA events).
   double lastGpuMs() const { return lastGpuMs_; }
+  /// Seconds of all check() calls on the device so far (the sum of their lastGpuMs()).
+  double deviceSeconds() const override { return deviceSeconds_.load(std::memory_order_relaxed); }
 
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
   std::mutex mutex_;
   double lastGpuMs_ = 0;
+  std::atomic<double> deviceSeconds_{0.0};  ///< written under mutex_, read by anyone
 };
 
 }  // namespace gto

@@ -330,8 +330,10 @@ int main(int argc, char** argv) {
     std::printf("  edges solved             %llu (%llu certified, %llu from the cache)\n",
                 static_cast<unsigned long long>(st.solved), static_cast<unsigned long long>(st.certified),
                 static_cast<unsigned long long>(st.cacheHits));
-    std::printf("  steering                 %.0f edges/s (%.3f s in the backend, %.3f s in clearance checks)\n",
-                st.solveSeconds > 0 ? double(st.solved) / st.solveSeconds : 0.0, st.solveSeconds, st.checkSeconds);
+    std::printf("  steering                 %.0f edges/s (%.3f s in the backend, %.3f s in clearance checks, %.3f s of "
+                "them on the device)\n",
+                st.solveSeconds > 0 ? double(st.solved) / st.solveSeconds : 0.0, st.solveSeconds, st.checkSeconds,
+                st.checkDeviceSeconds);
     if (noWarmUp)
       std::printf("  planning time            %.3f s (no warm-up: the first round paid the one-time costs)\n", total);
     else
@@ -342,16 +344,18 @@ int main(int argc, char** argv) {
 
     if (vm.count("rounds") && prm != nullptr) {
       std::printf("\nrounds (BatchPRMstar; informed: sampled in the informed set of the cost before the round;\n"
-                  "  path: samples drawn near the best path)\n"
-                  "  %5s %8s %7s %6s %8s %10s %8s %10s %9s %9s %9s %9s %9s %9s %12s\n", "round", "informed", "samples", "path",
-                  "vertices", "candidates", "pruned", "certified", "sample ms", "steer ms", "solve ms", "check ms",
-                  "search ms", "round ms", "best cost m");
+                  "  path: samples drawn near the best path; check ms: the dense clearance checks of the round's\n"
+                  "  edges, device ms: their time on the device, upload and download included)\n"
+                  "  %5s %8s %7s %6s %8s %10s %8s %10s %9s %9s %9s %9s %9s %9s %9s %12s\n", "round", "informed", "samples",
+                  "path", "vertices", "candidates", "pruned", "certified", "sample ms", "steer ms", "solve ms", "check ms",
+                  "device ms", "search ms", "round ms", "best cost m");
       std::size_t r = 0;
       for (const gto::planners::PrmRound& rd : prm->rounds())
-        std::printf("  %5zu %8s %7zu %6zu %8zu %10zu %8zu %10zu %9.2f %9.2f %9.2f %9.2f %9.2f %9.2f %12.3f\n", r++,
+        std::printf("  %5zu %8s %7zu %6zu %8zu %10zu %8zu %10zu %9.2f %9.2f %9.2f %9.2f %9.2f %9.2f %9.2f %12.3f\n", r++,
                     rd.informed ? "yes" : "no", rd.samples, rd.pathSamples, rd.vertices, rd.candidateEdges, rd.pruned,
                     rd.certifiedEdges, 1e3 * rd.sampleSeconds, 1e3 * rd.steerSeconds, 1e3 * rd.solveSeconds,
-                    1e3 * rd.checkSeconds, 1e3 * rd.searchSeconds, 1e3 * rd.seconds, rd.bestCost);
+                    1e3 * rd.checkSeconds, 1e3 * rd.checkDeviceSeconds, 1e3 * rd.searchSeconds, 1e3 * rd.seconds,
+                    rd.bestCost);
     }
 
     const std::string title = p->getName() + " on " + steer->backendName();

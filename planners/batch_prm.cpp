@@ -320,6 +320,7 @@ bool BatchPRMstar::runRound(const ob::PlannerTerminationCondition& ptc) {
   const steer::SteerStats after = steer_->stats();
   round.solveSeconds = after.solveSeconds - before.solveSeconds;
   round.checkSeconds = after.checkSeconds - before.checkSeconds;
+  round.checkDeviceSeconds = after.checkDeviceSeconds - before.checkDeviceSeconds;
   edgesSolved_ += pairs.size();
   for (std::size_t i = 0; i < results.size(); ++i) {
     if (!results[i].cert.certified) continue;

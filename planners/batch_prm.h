@@ -89,6 +89,7 @@ struct PrmRound {
   /// Of that, BatchSteer's time in the backend and in the clearance checks [s] (from its
   /// counters: exact when no other planner shares the BatchSteer at the same time).
   double solveSeconds = 0, checkSeconds = 0;
+  double checkDeviceSeconds = 0;   ///< of checkSeconds, on the checker's device (0 on the host) [s]
   double sampleSeconds = 0;        ///< wall time of the sampling [s]
   double searchSeconds = 0;        ///< wall time of the search and the dense checks of its edges [s]
   double seconds = 0;              ///< wall time of the whole round: sampling, candidates, steering, search [s]

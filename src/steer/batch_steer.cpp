@@ -334,12 +334,15 @@ void BatchSteer::warmUp(std::size_t edges) {
 
 SteerStats BatchSteer::stats() const {
   std::lock_guard<std::mutex> lock(mutex_);
-  return stats_;
+  SteerStats s = stats_;
+  if (clearance_) s.checkDeviceSeconds = clearance_->deviceSeconds() - checkDeviceBase_;
+  return s;
 }
 
 void BatchSteer::resetStats() {
   std::lock_guard<std::mutex> lock(mutex_);
   stats_ = SteerStats{};
+  checkDeviceBase_ = clearance_ ? clearance_->deviceSeconds() : 0.0;
 }
 
 void BatchSteer::clearCache() {

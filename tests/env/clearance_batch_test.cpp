@@ -149,6 +149,44 @@ TEST(BatchClearance, BlockCheckOnTheCpuRunnerIsTheHostCheckBitForBit) {
   EXPECT_GT(free, 5);
 }
 
+TEST(BatchClearance, PackingAppendsEachTrajectorysIntervals) {
+  // packIntervals appends after what is there, exactly what packing alone gives (so the GPU
+  // checker's packing into one staging buffer at offsets is the CPU runner's), appends
+  // nothing for a single pose, and nothing when it rejects a trajectory.
+  const std::vector<Trajectory> trs = testTrajectories();
+  std::vector<gto::env::PackedInterval> all;
+  std::vector<std::size_t> at;
+  for (const Trajectory& t : trs) {
+    at.push_back(all.size());
+    gto::env::packIntervals(t, &all);
+  }
+  ASSERT_EQ(at.size(), trs.size());
+  for (std::size_t i = 0; i < trs.size(); ++i) {
+    std::vector<gto::env::PackedInterval> alone(trs[i].states.size() - 1);
+    gto::env::packIntervalsUnchecked(trs[i], alone.data());
+    for (std::size_t k = 0; k < alone.size(); ++k) {
+      const gto::env::PackedInterval &p = all[at[i] + k], &q = alone[k];
+      for (int c = 0; c < 4; ++c) {
+        ASSERT_EQ(p.bx[c], q.bx[c]) << i << " " << k;
+        ASSERT_EQ(p.by[c], q.by[c]) << i << " " << k;
+      }
+      ASSERT_EQ(p.t0, trs[i].times[k]);
+      ASSERT_EQ(p.h, trs[i].times[k + 1] - trs[i].times[k]);
+    }
+  }
+  const std::size_t before = all.size();
+  Trajectory single;
+  single.states = {{30, 40, 1}};
+  single.times = {0};
+  single.controls = {0};
+  gto::env::packIntervals(single, &all);
+  EXPECT_EQ(all.size(), before);
+  Trajectory bad = trs[2];
+  bad.times.pop_back();
+  EXPECT_THROW(gto::env::packIntervals(bad, &all), std::invalid_argument);
+  EXPECT_EQ(all.size(), before);
+}
+
 /// Checks a batch with bad entries: each bad one has an error naming the problem, the good
 /// ones equal the host check.
 void expectBatch(gto::env::BatchClearance& checker, const Forest2D& f, const char* what) {
@@ -201,9 +239,53 @@ TEST(BatchClearance, CpuCheckersSerialAndThreadedWithBadEntries) {
   EXPECT_STREQ(threaded->name(), "parallel");
   expectBatch(*serial, f, "serial");
   expectBatch(*threaded, f, "parallel");
+  EXPECT_EQ(serial->deviceSeconds(), 0.0);
+  EXPECT_EQ(threaded->deviceSeconds(), 0.0);
 }
 
 #ifdef GTO_HAVE_CUDA_BACKEND
+/// A larger batch (buffers grow; validation and packing spread over the host's threads) with
+/// bad entries in many threads' ranges, twice: every entry the host's check, the same bits
+/// both times.
+void expectLargeBatch(gto::CudaClearance& gpu, const Forest2D& f, int repeats, const std::string& what) {
+  const std::vector<Trajectory> trs = testTrajectories();
+  std::vector<ClearanceReport> want;
+  for (const Trajectory& t : trs) want.push_back(gto::env::trajectoryClearance(f, t, 0.2));
+  Trajectory nanKnot = trs[7];
+  nanKnot.states[1][2] = std::numeric_limits<double>::infinity();
+  std::vector<const Trajectory*> ptrs;
+  std::vector<int> source;  // index into trs, -1 null, -2 nanKnot
+  for (int r = 0; r < repeats; ++r) {
+    for (std::size_t k = 0; k < trs.size(); ++k) {
+      const std::size_t i = ptrs.size();
+      const int kind = i % 331 == 17 ? -1 : (i % 257 == 3 ? -2 : static_cast<int>(k));
+      ptrs.push_back(kind == -1 ? nullptr : (kind == -2 ? &nanKnot : &trs[k]));
+      source.push_back(kind);
+    }
+  }
+  const auto a = gpu.check(ptrs, 0.2, 0.0);
+  EXPECT_GT(gpu.lastGpuMs(), 0.0) << what;
+  const double before = gpu.deviceSeconds();
+  EXPECT_GT(before, 0.0) << what;
+  const auto b = gpu.check(ptrs, 0.2, 0.0);
+  EXPECT_DOUBLE_EQ(gpu.deviceSeconds(), before + 1e-3 * gpu.lastGpuMs()) << what;  // the sum of the calls' times
+  ASSERT_EQ(a.size(), ptrs.size());
+  ASSERT_EQ(b.size(), ptrs.size());
+  for (std::size_t i = 0; i < ptrs.size(); ++i) {
+    const std::string w = what + " entry " + std::to_string(i);
+    if (source[i] == -1) {
+      EXPECT_NE(a[i].error.find("null"), std::string::npos) << w;
+    } else if (source[i] == -2) {
+      EXPECT_NE(a[i].error.find("knot 1 is not finite"), std::string::npos) << w << ": " << a[i].error;
+    } else {
+      EXPECT_TRUE(a[i].error.empty()) << w << ": " << a[i].error;
+      expectSame(a[i].report, want[std::size_t(source[i])], w);
+    }
+    EXPECT_EQ(a[i].error, b[i].error) << w;
+    expectSame(a[i].report, b[i].report, w + " repeated");
+  }
+}
+
 TEST(BatchClearance, CudaCheckerIsTheHostCheckBitForBit) {
   if (gto::CudaBackend::deviceCount() == 0) GTEST_SKIP() << "no CUDA device";
   const Forest2D f = testForest();
@@ -211,18 +293,8 @@ TEST(BatchClearance, CudaCheckerIsTheHostCheckBitForBit) {
   EXPECT_STREQ(gpu.name(), "cuda");
   expectBatch(gpu, f, "cuda");
   EXPECT_EQ(gpu.lastGpuMs(), 0.0);  // the last call of expectBatch was empty: nothing ran
-  // A larger batch (buffers grow), twice: the same bits both times.
-  const std::vector<Trajectory> trs = testTrajectories();
-  std::vector<const Trajectory*> ptrs;
-  for (int r = 0; r < 50; ++r)
-    for (const Trajectory& t : trs) ptrs.push_back(&t);
-  const auto a = gpu.check(ptrs, 0.2, 0.0);
-  EXPECT_GT(gpu.lastGpuMs(), 0.0);
-  const auto b = gpu.check(ptrs, 0.2, 0.0);
-  for (std::size_t i = 0; i < ptrs.size(); ++i) {
-    expectSame(a[i].report, b[i].report, "repeat " + std::to_string(i));
-    if (i < trs.size()) expectSame(a[i].report, gto::env::trajectoryClearance(f, *ptrs[i], 0.2), "large " + std::to_string(i));
-  }
+  // 50 copies of the test set: about 3,000 trajectories, 97,000 intervals.
+  expectLargeBatch(gpu, f, 50, "large");
 }
 
 TEST(BatchClearance, CudaCheckerWithoutGpuSaysSo) {

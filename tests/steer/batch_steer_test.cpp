@@ -161,6 +161,7 @@ TEST(BatchSteer, ClearanceRunsOnTheSolvingBackendsChecker) {
     EXPECT_GT(free, 5) << backend;
     EXPECT_LT(free, 55) << backend;  // both outcomes, or the comparison means little
     EXPECT_GT(steer.stats().checkSeconds, 0.0);
+    EXPECT_EQ(steer.stats().checkDeviceSeconds, 0.0);  // host checks: no device share
   }
   BatchSteer none(gto::test::testConfig());
   EXPECT_STREQ(none.clearanceName(), "none");
@@ -177,6 +178,12 @@ TEST(BatchSteer, CudaBackendChecksClearanceOnTheGpu) {
   const auto pairs = randomPairs(200, 23);
   const auto got = steer.steer(pairs);
   EXPECT_GE(expectHostClearance(got, forest, 0.0), 180);
+  // The device's share of the checks is counted, within their wall time, and reset.
+  const gto::steer::SteerStats st = steer.stats();
+  EXPECT_GT(st.checkDeviceSeconds, 0.0);
+  EXPECT_LE(st.checkDeviceSeconds, st.checkSeconds);
+  steer.resetStats();
+  EXPECT_EQ(steer.stats().checkDeviceSeconds, 0.0);
   // One edge alone (certify() of a single result) goes through the same checker.
   EXPECT_TRUE(sameBits(steer.certify(got[7].result).minClearance, got[7].cert.minClearance));
 }

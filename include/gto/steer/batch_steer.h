@@ -91,6 +91,9 @@ struct SteerStats {
   std::uint64_t certified = 0;   ///< edges returned certified (hits included)
   double solveSeconds = 0;       ///< wall time in the backend
   double checkSeconds = 0;       ///< wall time in the certificates' clearance checks
+  /// Of checkSeconds, the checker's time on its device (upload, kernel, download; CUDA
+  /// events); 0 when the checks run on the host.
+  double checkDeviceSeconds = 0;
 };
 
 /// Solves Dubins edges in batches and certifies them. Thread-safe: steer() may be called
@@ -168,6 +171,7 @@ class BatchSteer {
   mutable std::mutex mutex_;  ///< guards cache_ and stats_
   std::unordered_map<Key, SteerEdge, KeyHash> cache_;
   SteerStats stats_;
+  double checkDeviceBase_ = 0;  ///< clearance_->deviceSeconds() at the last resetStats()
 };
 
 /// Dense states of a trajectory at times 0, dt, 2 dt, ..., t_f (t_f always included), as
