@@ -150,9 +150,11 @@ TEST(BatchClearance, BlockCheckOnTheCpuRunnerIsTheHostCheckBitForBit) {
 }
 
 TEST(BatchClearance, PackingAppendsEachTrajectorysIntervals) {
-  // packIntervals appends after what is there, exactly what packing alone gives (so the GPU
-  // checker's packing into one staging buffer at offsets is the CPU runner's), appends
-  // nothing for a single pose, and nothing when it rejects a trajectory.
+  // packIntervals appends after what is there the cubic Hermite interval of each pair of knots
+  // in Bezier form, written out here from its definition with each knot's own std::cos and
+  // std::sin (the packer computes each knot's once and shares it between its two intervals;
+  // -ffp-contract=off makes the same operations the same bits), appends nothing for a single
+  // pose, and nothing when it rejects a trajectory.
   const std::vector<Trajectory> trs = testTrajectories();
   std::vector<gto::env::PackedInterval> all;
   std::vector<std::size_t> at;
@@ -161,19 +163,34 @@ TEST(BatchClearance, PackingAppendsEachTrajectorysIntervals) {
     gto::env::packIntervals(t, &all);
   }
   ASSERT_EQ(at.size(), trs.size());
+  std::size_t want = 0;
   for (std::size_t i = 0; i < trs.size(); ++i) {
-    std::vector<gto::env::PackedInterval> alone(trs[i].states.size() - 1);
-    gto::env::packIntervalsUnchecked(trs[i], alone.data());
-    for (std::size_t k = 0; k < alone.size(); ++k) {
-      const gto::env::PackedInterval &p = all[at[i] + k], &q = alone[k];
-      for (int c = 0; c < 4; ++c) {
-        ASSERT_EQ(p.bx[c], q.bx[c]) << i << " " << k;
-        ASSERT_EQ(p.by[c], q.by[c]) << i << " " << k;
+    const Trajectory& t = trs[i];
+    ASSERT_EQ(at[i], want) << i;
+    want += t.states.size() - 1;
+    for (std::size_t k = 0; k + 1 < t.states.size(); ++k) {
+      const gto::env::PackedInterval& p = all[at[i] + k];
+      const auto &a = t.states[k], &c = t.states[k + 1];
+      const double h = t.times[k + 1] - t.times[k], third = h * t.speed / 3.0;
+      const double bx[4] = {a[0], a[0] + third * std::cos(a[2]), c[0] - third * std::cos(c[2]), c[0]};
+      const double by[4] = {a[1], a[1] + third * std::sin(a[2]), c[1] - third * std::sin(c[2]), c[1]};
+      for (int j = 0; j < 4; ++j) {
+        ASSERT_EQ(p.bx[j], bx[j]) << i << " " << k << " " << j;
+        ASSERT_EQ(p.by[j], by[j]) << i << " " << k << " " << j;
       }
-      ASSERT_EQ(p.t0, trs[i].times[k]);
-      ASSERT_EQ(p.h, trs[i].times[k + 1] - trs[i].times[k]);
+      ASSERT_EQ(p.t0, t.times[k]);
+      ASSERT_EQ(p.h, h);
     }
+    // Packing alone into a buffer of its own (what the GPU checker does at each offset) gives the same.
+    std::vector<gto::env::PackedInterval> alone(t.states.size() - 1);
+    gto::env::packIntervalsUnchecked(t, alone.data());
+    for (std::size_t k = 0; k < alone.size(); ++k)
+      for (int j = 0; j < 4; ++j) {
+        ASSERT_EQ(alone[k].bx[j], all[at[i] + k].bx[j]) << i << " " << k;
+        ASSERT_EQ(alone[k].by[j], all[at[i] + k].by[j]) << i << " " << k;
+      }
   }
+  ASSERT_EQ(all.size(), want);
   const std::size_t before = all.size();
   Trajectory single;
   single.states = {{30, 40, 1}};
@@ -251,15 +268,15 @@ void expectLargeBatch(gto::CudaClearance& gpu, const Forest2D& f, int repeats, c
   const std::vector<Trajectory> trs = testTrajectories();
   std::vector<ClearanceReport> want;
   for (const Trajectory& t : trs) want.push_back(gto::env::trajectoryClearance(f, t, 0.2));
-  Trajectory nanKnot = trs[7];
-  nanKnot.states[1][2] = std::numeric_limits<double>::infinity();
+  Trajectory badKnot = trs[7];
+  badKnot.states[1][2] = std::numeric_limits<double>::infinity();
   std::vector<const Trajectory*> ptrs;
-  std::vector<int> source;  // index into trs, -1 null, -2 nanKnot
+  std::vector<int> source;  // index into trs, -1 null, -2 badKnot
   for (int r = 0; r < repeats; ++r) {
     for (std::size_t k = 0; k < trs.size(); ++k) {
       const std::size_t i = ptrs.size();
       const int kind = i % 331 == 17 ? -1 : (i % 257 == 3 ? -2 : static_cast<int>(k));
-      ptrs.push_back(kind == -1 ? nullptr : (kind == -2 ? &nanKnot : &trs[k]));
+      ptrs.push_back(kind == -1 ? nullptr : (kind == -2 ? &badKnot : &trs[k]));
       source.push_back(kind);
     }
   }
